@@ -1,0 +1,93 @@
+"""A single wheel in Exudyn: rolling keeps its speed within rolling-resistance losses, a locked
+wheel slides to rest, and the transient tyre settles on the steady-state slip."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import exudyn as exu
+from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric, SensorBody, VObjectJointGeneric
+from exudyn.rigidBodyUtilities import RigidBodyInertia
+
+from tyres import load_tyre
+from tyres.exudyn_element import FialaTyre, Wheel
+
+TYRE = load_tyre(Path(__file__).resolve().parents[1] / "tyres" / "data" / "sedan_205_55R16.tir")
+MASS = 400.0      # quarter car [kg]
+SPIN = 1.0        # wheel spin inertia [kg m^2]
+
+
+def run_wheel(speed, brake=0.0, step=0.005, end=5.0, transient=False):
+    """A carrier free to move in x and z only, on one tyre; returns times, vx, tyre."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    fz = MASS * 9.81
+    z0 = TYRE.unloaded_radius - fz / TYRE.vertical_stiffness
+    oGround = mbs.CreateGround()
+    b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=MASS, inertiaTensor=np.diag([10.0] * 3)),
+                            referencePosition=[0, 0, z0], initialVelocity=[speed, 0, 0],
+                            gravity=[0, 0, -9.81])
+    mG = mbs.AddMarker(MarkerBodyRigid(bodyNumber=oGround, localPosition=[0, 0, z0]))
+    mB = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))
+    mbs.AddObject(ObjectJointGeneric(markerNumbers=[mG, mB], constrainedAxes=[0, 1, 0, 1, 1, 1],
+                                     visualization=VObjectJointGeneric(show=False)))
+    wheel = Wheel(mbs, b, [0, 0, 0], [0, 1, 0], SPIN, [0, 0, z0], "w")
+    wheel.set_spin_rate(mbs, speed / z0)
+    tyre = FialaTyre(mbs, wheel, TYRE, transient=transient)
+
+    def pre_step(mbs, t):
+        wheel.begin_step()
+        tyre.update(mbs, step)
+        wheel.add_friction_torque(brake, step)
+        wheel.apply(mbs)
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    sV = mbs.AddSensor(SensorBody(bodyNumber=b, outputVariableType=exu.OutputVariableType.Velocity,
+                                  storeInternal=True))
+    mbs.Assemble()
+    pre_step(mbs, 0.0)    # loads at t = 0 for the initial accelerations
+    ss = exu.SimulationSettings()
+    ss.timeIntegration.endTime = end
+    ss.timeIntegration.numberOfSteps = int(round(end / step))
+    ss.timeIntegration.verboseMode = 0
+    ss.solution.file.write = False
+    ss.timeIntegration.newton.useModifiedNewton = True
+    mbs.SolveDynamic(ss)
+    data = mbs.GetSensorStoredData(sV)
+    return data[:, 0], data[:, 1], data[:, 3], tyre, z0
+
+
+@pytest.mark.parametrize("speed", [3.0, 20.0, 40.0])
+def test_rolling_wheel_loses_speed_only_to_rolling_resistance(speed):
+    t, vx, vz, tyre, z0 = run_wheel(speed)
+    # Energy: (m + J / r^2) dv/dt = -C_rr Fz / r  (the moment arm's torque seen at the tread).
+    decel = TYRE.rolling_resistance * MASS * 9.81 / z0 / (MASS + SPIN / z0 ** 2)
+    measured = (vx[0] - vx[-1]) / (t[-1] - t[0])
+    assert measured == pytest.approx(decel, rel=0.02)
+    assert np.max(np.abs(vz)) < 1e-6          # static start on the tyre: no bounce
+    assert tyre.fz == pytest.approx(MASS * 9.81, rel=1e-6)
+
+
+def test_locked_wheel_slides_to_rest():
+    speed = 20.0
+    t, vx, _, tyre, _ = run_wheel(speed, brake=3000.0, end=4.0)
+    # Locked: kappa = -1, S = 1, U = UMIN: Fx = U Fz - (U Fz)^2 / (4 Cs).
+    ufz = TYRE.umin * MASS * 9.81
+    decel = (ufz - ufz ** 2 / (4 * TYRE.cslip)) / MASS
+    stopped = t[np.argmax(vx < 0.05)]
+    assert stopped == pytest.approx(speed / decel, rel=0.03)
+    assert np.all(np.abs(vx[t > stopped + 0.1]) < 0.02)   # stays at rest, no creep or chatter
+
+
+def test_transient_tyre_settles_on_steady_slip():
+    t, vx, _, tyre, z0 = run_wheel(20.0, transient=True, end=2.0)
+    _, vx_ss, _, tyre_ss, _ = run_wheel(20.0, transient=False, end=2.0)
+    assert tyre.kappa == pytest.approx(tyre_ss.kappa, rel=0.02)
+    assert vx[-1] == pytest.approx(vx_ss[-1], rel=1e-4)
+
+
+def test_halving_the_step_changes_little():
+    _, vx_a, _, _, _ = run_wheel(10.0, brake=300.0, end=1.0, step=0.005)
+    _, vx_b, _, _, _ = run_wheel(10.0, brake=300.0, end=1.0, step=0.0025)
+    assert vx_b[-1] == pytest.approx(vx_a[-1], rel=2e-3)

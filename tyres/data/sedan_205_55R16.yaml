@@ -1,0 +1,16 @@
+# 205/55 R16 91V class passenger-car tyre, 2.2 bar, Fiala handling model.
+# The same tyre as sedan_205_55R16.tir, in SI units; the reasons for each value are there.
+property_file_format: FIALA
+unloaded_radius: 0.316        # m
+width: 0.205                  # m
+vertical_stiffness: 220000.0  # N/m
+vertical_damping: 500.0       # N s/m
+rolling_resistance: 0.003     # m
+cslip: 95000.0                # N per unit slip
+calpha: 70000.0               # N/rad
+cgamma: 3500.0                # N/rad, unused by Fiala
+umin: 0.85
+umax: 1.00
+relax_length_x: 0.15          # m
+relax_length_y: 0.45          # m
+fnomin: 3900.0                # N

@@ -1,0 +1,359 @@
+"""A wheel and its Fiala tyre in an Exudyn system.
+
+How the tyre enters the equations (measured choices; figures in benchmarks/ and the issue notes):
+
+* A wheel is its carrier body (knuckle, axle or upright, which carries the wheel's mass and
+  transverse inertia) plus a one-coordinate spin node with the wheel's spin inertia. The spin
+  node makes drive and brake couplers plain coordinate constraints, keeps spinning rigid bodies
+  (and their need for numerical damping) out of the system, and is about 1.6 times faster than
+  a wheel body on a revolute joint.
+* Tyre forces are evaluated once per step, before it (pre-step function), in plain floats, and
+  applied as loads: cheap, and accurate for the heavy body degrees of freedom.
+* The wheel spin is the one stiff coupling (dFx/domega = Cs r^2 / |vx|, very large at low
+  speed and when locked). It is made implicit: the spin torque's linearisation -c (omega -
+  omega_n) is a damper from the spin coordinate to ground that the solver treats inside its
+  Newton iteration, with c updated every step. Brakes add their own c, so a wheel can lock and
+  a car brake to rest with a 5 ms step.
+"""
+from __future__ import annotations
+
+import math
+
+import exudyn as exu
+from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVector,
+                                  MarkerBodyRigid, MarkerNodeCoordinate, Node1D,
+                                  NodePointGround, ObjectConnectorCartesianSpringDamper,
+                                  ObjectConnectorCoordinateSpringDamper, ObjectRotationalMass1D,
+                                  MarkerNodePosition,
+                                  VObjectConnectorCartesianSpringDamper,
+                                  VObjectConnectorCoordinateSpringDamper)
+
+from tyres.contact import (FlatRoad, Road, contact_kinematics, normal_load,
+                           rolling_resistance_moment, wheel_wrench)
+from tyres.fiala import FialaParameters, fiala_point
+
+_OUT = exu.OutputVariableType
+
+
+def _matvec(a, v):
+    return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2],
+            a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
+            a[6] * v[0] + a[7] * v[1] + a[8] * v[2])
+
+
+class Wheel:
+    """A wheel: a spin coordinate on a carrier body, with the loads the step function sets.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        System to add the wheel's node, markers and loads to.
+    carrier : exudyn.ObjectIndex
+        Rigid body that carries the wheel (its mass includes the wheel's).
+    local_position : sequence of 3 float
+        Wheel centre in the carrier's body frame [m].
+    local_axis : sequence of 3 float
+        Unit spin axis in the carrier's body frame, pointing to the vehicle's left.
+    spin_inertia : float
+        Polar moment of inertia of wheel and tyre about the spin axis [kg m^2].
+    design_centre : sequence of 3 float
+        Global wheel centre in the reference configuration [m].
+    name : str
+        Label used in item names and messages.
+
+    Notes
+    -----
+    Each step, contributors (tyre, brake) add to ``force``, ``torque`` (on the carrier, global
+    frame), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; `apply`
+    hands them to Exudyn. The spin damping acts implicitly; the explicit torque is corrected so
+    that the total is spin_torque - spin_damping (omega - omega_n).
+    """
+
+    def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
+                 design_centre, name: str = ""):
+        if spin_inertia <= 0.0:
+            raise ValueError(f"wheel {name}: spin inertia must be positive, got {spin_inertia}")
+        self.name = name
+        self.carrier = carrier
+        self.local_position = [float(v) for v in local_position]
+        self.local_axis = [float(v) for v in local_axis]
+        self.spin_inertia = float(spin_inertia)
+        self.design_centre = tuple(float(v) for v in design_centre)
+        self.nSpin = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                        initialVelocities=[0.0], name=f"spin_{name}"))
+        mbs.AddObject(ObjectRotationalMass1D(inertia=self.spin_inertia, nodeNumber=self.nSpin,
+                                             name=f"wheel_{name}"))
+        self.mCentre = mbs.AddMarker(MarkerBodyRigid(bodyNumber=carrier,
+                                                     localPosition=self.local_position))
+        self.mSpin = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.nSpin, coordinate=0))
+        nGround = mbs.AddNode(NodePointGround())
+        mGround = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nGround, coordinate=0))
+        self.lForce = mbs.AddLoad(LoadForceVector(markerNumber=self.mCentre, loadVector=[0.0] * 3))
+        self.lTorque = mbs.AddLoad(LoadTorqueVector(markerNumber=self.mCentre, loadVector=[0.0] * 3))
+        self.lSpin = mbs.AddLoad(LoadCoordinate(markerNumber=self.mSpin, load=0.0))
+        self.oSpinDamper = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[mGround, self.mSpin], stiffness=0.0, damping=0.0,
+            visualization=VObjectConnectorCoordinateSpringDamper(show=False)))
+        self.begin_step()
+        self.spin_rate_rel = 0.0
+        self.spin_axis = tuple(self.local_axis)
+
+    def read(self, mbs):
+        """Kinematics at the start of the step.
+
+        Returns
+        -------
+        centre, velocity, omega_wheel, spin_axis, omega_carrier : tuple of 3 float
+            Global wheel centre [m], its velocity [m/s], angular velocity of the wheel including
+            spin and of the carrier [rad/s], and the global unit spin axis.
+        """
+        b = self.carrier
+        lp = self.local_position
+        centre = mbs.GetObjectOutputBody(b, _OUT.Position, lp)
+        velocity = mbs.GetObjectOutputBody(b, _OUT.Velocity, lp)
+        rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, lp)
+        w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, lp)
+        s = _matvec(rot, self.local_axis)
+        self.spin_axis = s
+        rate = mbs.GetNodeOutput(self.nSpin, _OUT.Coordinates_t)
+        rate = float(rate[0]) if hasattr(rate, "__len__") else float(rate)
+        self.spin_rate_rel = rate
+        omega_wheel = (w[0] + rate * s[0], w[1] + rate * s[1], w[2] + rate * s[2])
+        return centre, velocity, omega_wheel, s, (w[0], w[1], w[2])
+
+    def begin_step(self):
+        """Clear this step's contributions."""
+        self.force = [0.0, 0.0, 0.0]
+        self.torque = [0.0, 0.0, 0.0]
+        self.spin_torque = 0.0
+        self.spin_damping = 0.0
+
+    def apply(self, mbs):
+        """Hand this step's contributions to Exudyn."""
+        mbs.SetLoadParameter(self.lForce, "loadVector", self.force)
+        mbs.SetLoadParameter(self.lTorque, "loadVector", self.torque)
+        mbs.SetLoadParameter(self.lSpin, "load",
+                             self.spin_torque + self.spin_damping * self.spin_rate_rel)
+        mbs.SetObjectParameter(self.oSpinDamper, "damping", self.spin_damping)
+
+    def add_friction_torque(self, capacity: float, step: float, lock_rate: float = 0.1):
+        """Add a friction torque (a brake) between the wheel and its carrier for this step.
+
+        Call it after the tyre's `FialaTyre.update`, so that the tyre's torque is known.
+
+        Parameters
+        ----------
+        capacity : float
+            Torque the friction can transmit [N m], >= 0.
+        step : float
+            Time step [s].
+        lock_rate : float
+            Relative spin rate [rad/s] per `capacity` of the stiff damper that holds a locked
+            wheel.
+
+        Notes
+        -----
+        A brake can stop the wheel within one step (3 kN m on 1 kg m^2 is 15 rad/s per 5 ms), so
+        whether it sticks is decided on the rate the wheel would reach in this step without it:
+        if the capacity can hold that, the wheel is locked by a stiff implicit damper; otherwise
+        the full capacity acts against the direction of that rate, which cannot overshoot zero.
+        """
+        if capacity <= 0.0:
+            return
+        j = self.spin_inertia
+        rate = self.spin_rate_rel
+        free_rate = (j * rate + step * self.spin_torque) / (j + step * self.spin_damping)
+        if abs(free_rate) * (j + step * self.spin_damping) <= capacity * step:
+            damping = capacity / lock_rate
+            torque = -damping * rate
+            self.spin_damping += damping
+        else:
+            torque = -math.copysign(capacity, free_rate)
+        self.spin_torque += torque
+        # The reaction acts on the carrier about the spin axis.
+        s = self.spin_axis
+        self.torque[0] -= torque * s[0]
+        self.torque[1] -= torque * s[1]
+        self.torque[2] -= torque * s[2]
+
+    def hold_spin(self, mbs, stiffness: float):
+        """Tie the spin coordinate to ground by a torsional spring [N m/rad] (static solve) or free it (0)."""
+        mbs.SetObjectParameter(self.oSpinDamper, "stiffness", float(stiffness))
+
+    def set_spin_rate(self, mbs, rate: float):
+        """Set the initial spin rate relative to the carrier [rad/s]."""
+        mbs.SetNodeParameter(self.nSpin, "initialVelocities", [float(rate)])
+
+
+class FialaTyre:
+    """A Fiala tyre on a `Wheel`, evaluated once per step.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        System the wheel belongs to.
+    wheel : Wheel
+        The wheel the tyre is mounted on.
+    params : FialaParameters
+        The tyre.
+    road : Road
+        Road under the tyre (height and friction by position).
+    transient : bool
+        Use first-order slip states with the relaxation lengths instead of steady-state slip.
+
+    Notes
+    -----
+    After each `update` the attributes ``fx, fy, fz, mz, kappa, alpha, inclination`` hold the
+    values applied in that step (for output channels).
+    """
+
+    def __init__(self, mbs, wheel: Wheel, params: FialaParameters, road: Road | None = None,
+                 transient: bool = False):
+        self.wheel = wheel
+        self.params = params
+        self.road = road if road is not None else FlatRoad()
+        self.transient = transient and params.relaxation_length_x > 0 and params.relaxation_length_y > 0
+        self.kappa_state = 0.0
+        self.alpha_state = 0.0
+        self.fx = self.fy = self.fz = self.mz = 0.0
+        self.kappa = self.alpha = self.inclination = 0.0
+        self.loaded_radius = params.unloaded_radius
+        # Radial load is stiff on light unsprung masses: its linearisation goes into the solver
+        # as a spring-damper to ground (see module notes), re-set every step.
+        self.oRadial = self._add_radial_spring(mbs)
+        self._vx_last = None
+        self._radial = (0.0, 0.0)
+
+    def update(self, mbs, step: float):
+        """Evaluate the tyre at the start of a step of `step` seconds and add its wrench to the wheel."""
+        p = self.params
+        wheel = self.wheel
+        centre, velocity, omega, s, omega_carrier = wheel.read(mbs)
+        road = self.road
+        state = contact_kinematics(centre, velocity, omega, s, p.unloaded_radius,
+                                   road.height(centre[0], centre[1]))
+        self.inclination = state.inclination
+        spin = state.spin_rate
+        # Gyroscopic reaction of the spinning wheel on its carrier: -J w (Omega x s).
+        jw = wheel.spin_inertia * spin
+        gyro = (-jw * (omega_carrier[1] * s[2] - omega_carrier[2] * s[1]),
+                -jw * (omega_carrier[2] * s[0] - omega_carrier[0] * s[2]),
+                -jw * (omega_carrier[0] * s[1] - omega_carrier[1] * s[0]))
+        t = wheel.torque
+        t[0] += gyro[0]
+        t[1] += gyro[1]
+        t[2] += gyro[2]
+        if not state.in_contact:
+            self._set_radial(mbs, 0.0, 0.0, 0.0)
+            self.fx = self.fy = self.fz = self.mz = 0.0
+            self.kappa = self.alpha = 0.0
+            self.kappa_state *= 0.0
+            self.alpha_state *= 0.0
+            self.loaded_radius = p.unloaded_radius
+            return
+        fz = normal_load(state, p.vertical_stiffness, p.vertical_damping)
+        if fz > 0.0:
+            # d(Fz)/dz = -kz / cos, d(Fz)/d(vz) = -cz / cos (cos of the radius from vertical).
+            inv_cos = state.loaded_radius / (centre[2] - road.height(centre[0], centre[1]))
+            k_lin = p.vertical_stiffness * inv_cos
+            c_lin = p.vertical_damping * inv_cos
+            self._set_radial(mbs, k_lin, c_lin, centre[2] - road.height(*self._road_xy))
+            fz_explicit = fz + c_lin * velocity[2]
+        else:
+            self._set_radial(mbs, 0.0, 0.0, 0.0)
+            fz_explicit = 0.0
+        r = state.loaded_radius
+        speed = abs(state.vx)
+        # The spin's implicit damper sees the end of the step; so must its slip: the body's
+        # speed change over the step is taken from the last one (heavy, smooth), which keeps
+        # wheel and body on the same slip in steady acceleration.
+        dvx = state.vx - self._vx_last if self._vx_last is not None else 0.0
+        self._vx_last = state.vx
+        if self.transient:
+            kappa, dkappa_domega = self._relax_kappa(state, speed, step)
+            alpha = self._relax_alpha(state, speed, step)
+        else:
+            kappa, alpha = state.kappa, state.alpha
+            dkappa_domega = r / max(speed, 1.0)
+        mu = road.mu(state.point[0], state.point[1])
+        fx, fy, mz, dfx = fiala_point(p, fz, kappa, alpha, mu)
+        my = rolling_resistance_moment(state, p.rolling_resistance, fz)
+        force, moment = wheel_wrench(state, centre, s, fx, fy, fz, mz, my)
+        # The radial spring carries Fz - fz_explicit; the moment of Fz about C stays here.
+        fz_nz = fz_explicit - fz
+        # The moment's spin component drives the spin node; the rest is borne by the carrier.
+        m_spin = moment[0] * s[0] + moment[1] * s[1] + moment[2] * s[2]
+        f = wheel.force
+        f[0] += force[0]
+        f[1] += force[1]
+        f[2] += force[2] + fz_nz
+        t[0] += moment[0] - m_spin * s[0]
+        t[1] += moment[1] - m_spin * s[1]
+        t[2] += moment[2] - m_spin * s[2]
+        wheel.spin_torque += m_spin + r * dfx * dkappa_domega * dvx / r
+        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega, plus the rolling resistance fade.
+        c = r * dfx * dkappa_domega
+        if abs(state.spin_rate * r) < 1.0:
+            c += p.rolling_resistance * fz * r
+        wheel.spin_damping += c
+        self.fx, self.fy, self.fz, self.mz = fx, fy, fz, mz
+        self.kappa, self.alpha = kappa, alpha
+        self.loaded_radius = r
+
+    def _relax_kappa(self, state, speed, step):
+        """Advance the slip-ratio state exactly over the step with frozen coefficients.
+
+        d kappa'/dt = -(Vsx + |vx| kappa') / Lx, Vsx = vx - omega r.
+        """
+        lx = self.params.relaxation_length_x
+        x = speed * step / lx
+        decay = math.exp(-x)
+        gain = step / lx if x < 1e-9 else -math.expm1(-x) / speed
+        vsx = state.vx - state.spin_rate * state.loaded_radius
+        self.kappa_state = self.kappa_state * decay - vsx * gain
+        return self.kappa_state, state.loaded_radius * gain
+
+    def _relax_alpha(self, state, speed, step):
+        """d alpha'/dt = (vy - |vx| tan alpha') / Ly, advanced like kappa (on tan alpha')."""
+        ly = self.params.relaxation_length_y
+        x = speed * step / ly
+        decay = math.exp(-x)
+        gain = step / ly if x < 1e-9 else -math.expm1(-x) / speed
+        tan_a = math.tan(self.alpha_state) * decay + state.vy * gain
+        self.alpha_state = math.atan(tan_a)
+        return self.alpha_state
+
+    def static_support(self, mbs, active: bool):
+        """Make the radial spring stand in for the whole tyre in a static solve, or hand it back.
+
+        Active, the spring has the tyre's vertical stiffness with zero force at the unloaded
+        radius and stiff horizontal terms that hold the contact point in place, so
+        ``SolveStatic`` finds the equilibrium on the tyres without the step function. Inactive,
+        `update` sets it every step to the linearisation of the radial load.
+        """
+        if active:
+            k = self.params.vertical_stiffness
+            mbs.SetObjectParameter(self.oRadial, "stiffness", [10.0 * k, 10.0 * k, k])
+            mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, 0.0])
+            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self.params.unloaded_radius])
+        else:
+            mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, 0.0])
+
+    def _add_radial_spring(self, mbs):
+        x, y, z = self.wheel.design_centre
+        self._road_xy = (x, y)
+        nGround = mbs.AddNode(NodePointGround(referenceCoordinates=[x, y, self.road.height(x, y)]))
+        mGround = mbs.AddMarker(MarkerNodePosition(nodeNumber=nGround))
+        return mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[mGround, self.wheel.mCentre], stiffness=[0.0] * 3,
+            damping=[0.0] * 3, offset=[0.0, 0.0, 0.0],
+            visualization=VObjectConnectorCartesianSpringDamper(show=False)))
+
+    def _set_radial(self, mbs, stiffness, damping, height):
+        """Radial spring linearised at the step's start: zero force there, slopes k and c."""
+        if stiffness != self._radial[0] or damping != self._radial[1]:
+            mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, stiffness])
+            mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, damping])
+            self._radial = (stiffness, damping)
+        if stiffness != 0.0:
+            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, height])
