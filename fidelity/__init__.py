@@ -1,0 +1,1 @@
+"""fidelity-ladder core: deck, derived parameters, runner, results, metrics, report, CLI."""

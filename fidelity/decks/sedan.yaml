@@ -1,0 +1,86 @@
+# A mid-size (D-segment) front-drive saloon, 1.5 t, double wishbones front and rear.
+#
+# Sources of the numbers (orders of magnitude, scaled to this class of car):
+#  - masses, inertias, CG height: the CommonRoad vehicle model parameters of a BMW 320i
+#    (total 1093 kg, Izz 1792 kg m^2, lf 1.156 m, lr 1.422 m, hCG 0.574 m, unsprung
+#    ~35 kg per corner), scaled to 1.5 t and a 2.70 m wheelbase;
+#  - double-wishbone hardpoints, spring and damper rates: the layout of Project Chrono's
+#    generic/sedan double-wishbone JSON subsystems (arm pivots ~0.35-0.45 m from the centre
+#    line, ball joints just inside the wheel, coil-over on the lower arm), re-dimensioned
+#    for a 1.56 m track and a 205/55 R16 tyre;
+#  - ride frequencies 1.25 Hz front / 1.4 Hz rear, 25-30 % critical damping, roll
+#    gradient near 5 deg/g, 60 % front roll stiffness: common chassis targets for this class.
+# The yaw inertia is set so that the dynamic index Izz / (m a b) is 0.92, the value the
+# lecture's Prodrive study preferred.
+#
+# Design frame: origin on the ground under the centre of the front axle, x forward, y left,
+# z up, metres. Hardpoints are for the left side. Wheel centres sit at the loaded radius of the
+# tyre at its static load, so the design position is the static one.
+deck_version: 1
+name: sedan
+wheelbase: 2.70
+vehicle_width: 1.82
+
+body:                       # sprung mass, without ballast
+  mass: 1340.0              # kg; 1500 kg total with 4 x 40 kg unsprung
+  cg: [-1.112, 0.0, 0.5675] # so that the whole car's CG is 1.13 m behind the front axle, 0.54 m high
+  inertia:                  # kg m^2 about the sprung CG
+    ixx: 540.0
+    iyy: 2050.0
+    izz: 2052.0             # whole-car Izz 2448 kg m^2 -> DI 0.92
+    ixz: 50.0
+
+suspension:
+  front:
+    hardpoints:
+      lca_front:    [ 0.200, 0.360, 0.155]
+      lca_rear:     [-0.220, 0.360, 0.165]
+      lca_outer:    [ 0.000, 0.730, 0.140]
+      uca_front:    [ 0.100, 0.460, 0.490]
+      uca_rear:     [-0.140, 0.460, 0.490]
+      uca_outer:    [-0.010, 0.680, 0.500]
+      tierod_inner: [-0.130, 0.360, 0.195]   # on the arms' instant-centre line: bump steer ~0
+      tierod_outer: [-0.130, 0.715, 0.180]
+      spring_lower: [ 0.000, 0.620, 0.160]
+      spring_upper: [ 0.000, 0.560, 0.600]
+      wheel_centre: [ 0.000, 0.780, 0.2966]
+    spring: {rate: 57000.0}          # N/m at the coil; wheel rate ~24 kN/m, 1.25 Hz
+    damper: {coefficient: 4400.0}    # N s/m at the damper; ~28 % critical at the wheel
+    anti_roll_bar: {rate_at_wheel: 5300.0}
+    unsprung: {mass: 42.0, inertia: [1.2, 1.0, 1.2], wheel_spin_inertia: 0.9}
+    alignment: {camber_deg: -0.5, toe_deg: 0.0}
+  rear:
+    hardpoints:
+      lca_front:    [-2.500, 0.350, 0.170]
+      lca_rear:     [-2.900, 0.350, 0.160]
+      lca_outer:    [-2.700, 0.730, 0.130]
+      uca_front:    [-2.580, 0.450, 0.460]
+      uca_rear:     [-2.820, 0.450, 0.460]
+      uca_outer:    [-2.700, 0.680, 0.470]
+      tierod_inner: [-2.850, 0.360, 0.197]   # toe link, placed for ~0 bump steer
+      tierod_outer: [-2.850, 0.720, 0.170]
+      spring_lower: [-2.700, 0.630, 0.150]
+      spring_upper: [-2.700, 0.580, 0.580]
+      wheel_centre: [-2.700, 0.775, 0.3020]
+    spring: {rate: 44000.0}          # N/m at the coil; wheel rate ~21 kN/m, 1.4 Hz
+    damper: {coefficient: 3000.0}
+    anti_roll_bar: {rate_at_wheel: 1700.0}
+    unsprung: {mass: 38.0, inertia: [1.1, 0.9, 1.1], wheel_spin_inertia: 0.9}
+    alignment: {camber_deg: -1.0, toe_deg: 0.15}
+
+steering:
+  ratio: 16.0               # hand-wheel / road-wheel angle
+  rack_gain: 0.0081         # m of rack per rad of hand wheel (51 mm per turn)
+  column_inertia: 0.05      # kg m^2
+
+driveline:
+  driven_axle: front
+  differential: open
+  transmission_inertia: 0.5 # kg m^2, the dummy transmission part
+
+brakes:
+  torque_per_pedal: 6000.0  # N m in all at full pedal: enough to lock all four wheels
+  front_fraction: 0.70
+
+tyre:
+  file: sedan_205_55R16.tir

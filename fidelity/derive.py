@@ -1,0 +1,193 @@
+"""Parameters every rung shares, derived in this one place from the deck's linkage and masses.
+
+Wheel rate = spring rate x motion ratio^2 (motion ratio from the double-wishbone kinematics),
+axle roll stiffness = (wheel rate / 2 + anti-roll bar rate at the wheel) x track^2, roll
+centre from the front-view instant centre, axle cornering stiffness = 2 CALPHA at the static
+load, DI = Izz / (m a b). A value the deck lists under ``overrides`` replaces the derived one.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from fidelity.deck import Deck
+from fidelity.kinematics import DoubleWishbone, roll_centre_height
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class AxleDerived:
+    """Derived values of one axle (SI units; angles in rad)."""
+
+    track: float
+    motion_ratio: float
+    wheel_rate: float              # [N/m] per wheel
+    damping_at_wheel: float        # [N s/m] per wheel, linear equivalent
+    roll_stiffness: float          # [N m/rad], springs + anti-roll bar
+    roll_damping: float            # [N m s/rad]
+    roll_centre_height: float      # [m]
+    instant_centre: tuple          # front-view (y, z) of the left wheel [m]
+    camber_gain: float             # [rad/m] of bump, left wheel, top outward positive
+    bump_steer: float              # [rad/m] toe-in per bump
+    cornering_stiffness: float     # [N/rad] both tyres
+    static_wheel_load: float       # [N] per wheel (mean of left and right)
+    spring_force_static: float     # [N] spring compression force at design
+    spring_length_design: float    # [m]
+    unsprung_mass: float           # [kg] per corner
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Whole-vehicle derived values.
+
+    Attributes
+    ----------
+    total_mass : float
+        Body + ballast + unsprung [kg].
+    cg : numpy.ndarray
+        Centre of the total mass [m], design frame.
+    a, b : float
+        CG to front and rear axle [m].
+    izz : float
+        Yaw inertia of the whole vehicle about its CG [kg m^2].
+    dynamic_index : float
+        Izz / (m a b) [-].
+    sprung_mass, sprung_cg, sprung_inertia :
+        Body with its ballast [kg], [m], [kg m^2] about sprung_cg.
+    static_loads : dict
+        Tyre loads at rest per wheel (fl, fr, rl, rr) [N].
+    understeer_gradient : float
+        Bicycle-model K = (m / L) (b / Cf - a / Cr) [rad per m/s^2].
+    """
+
+    total_mass: float
+    cg: np.ndarray
+    a: float
+    b: float
+    izz: float
+    dynamic_index: float
+    sprung_mass: float
+    sprung_cg: np.ndarray
+    sprung_inertia: np.ndarray
+    static_loads: dict
+    understeer_gradient: float
+    front: AxleDerived
+    rear: AxleDerived
+
+    def axle(self, name: str) -> AxleDerived:
+        return self.front if name == "front" else self.rear
+
+    def as_dict(self) -> dict:
+        """JSON-ready, units in the key names."""
+        def axle(d: AxleDerived):
+            out = asdict(d)
+            out["instant_centre"] = list(d.instant_centre)
+            return {
+                "track_m": out["track"], "motion_ratio": out["motion_ratio"],
+                "wheel_rate_N_per_m": out["wheel_rate"],
+                "damping_at_wheel_Ns_per_m": out["damping_at_wheel"],
+                "roll_stiffness_Nm_per_rad": out["roll_stiffness"],
+                "roll_damping_Nms_per_rad": out["roll_damping"],
+                "roll_centre_height_m": out["roll_centre_height"],
+                "instant_centre_yz_m": out["instant_centre"],
+                "camber_gain_deg_per_m": math.degrees(out["camber_gain"]),
+                "bump_steer_deg_per_m": math.degrees(out["bump_steer"]),
+                "cornering_stiffness_N_per_rad": out["cornering_stiffness"],
+                "static_wheel_load_N": out["static_wheel_load"],
+                "spring_force_static_N": out["spring_force_static"],
+                "unsprung_mass_kg": out["unsprung_mass"],
+            }
+        return {
+            "total_mass_kg": self.total_mass, "cg_m": self.cg.tolist(), "a_m": self.a,
+            "b_m": self.b, "izz_kgm2": self.izz, "dynamic_index": self.dynamic_index,
+            "sprung_mass_kg": self.sprung_mass, "sprung_cg_m": self.sprung_cg.tolist(),
+            "static_loads_N": self.static_loads,
+            "understeer_gradient_deg_per_g": math.degrees(self.understeer_gradient) * G,
+            "front": axle(self.front), "rear": axle(self.rear),
+        }
+
+
+def derive(deck: Deck) -> Derived:
+    """Everything the simpler rungs need, from the deck (overrides applied)."""
+    sprung_mass, sprung_cg, sprung_inertia = _sprung(deck)
+    L = deck.wheelbase
+    # Total mass: sprung + four unsprung corners at their wheel centres.
+    parts = [(sprung_mass, sprung_cg)]
+    for axle in (deck.front, deck.rear):
+        wc = axle.wheel_centre
+        for side in (1, -1):
+            parts.append((axle.unsprung_mass, np.array([wc[0], side * wc[1], wc[2]])))
+    total = sum(m for m, _ in parts)
+    cg = sum(m * p for m, p in parts) / total
+    a = -cg[0]
+    b = L + cg[0]
+    izz = sprung_inertia[2, 2] + sprung_mass * ((sprung_cg[0] - cg[0]) ** 2 + (sprung_cg[1] - cg[1]) ** 2)
+    for axle in (deck.front, deck.rear):
+        wc = axle.wheel_centre
+        for side in (1, -1):
+            izz += axle.unsprung_inertia[2] + axle.unsprung_mass * (
+                (wc[0] - cg[0]) ** 2 + (side * wc[1] - cg[1]) ** 2)
+    loads = {}
+    for name, axle, share in (("f", deck.front, b / L), ("r", deck.rear, a / L)):
+        t = 2 * axle.half_track
+        axle_load = total * G * share
+        left = axle_load * (0.5 + cg[1] / t)
+        loads[f"{name}l"] = left
+        loads[f"{name}r"] = axle_load - left
+    front = _axle(deck, "front", 0.5 * (loads["fl"] + loads["fr"]))
+    rear = _axle(deck, "rear", 0.5 * (loads["rl"] + loads["rr"]))
+    K = total / L * (b / front.cornering_stiffness - a / rear.cornering_stiffness)
+    return Derived(total_mass=total, cg=cg, a=a, b=b, izz=izz, dynamic_index=izz / (total * a * b),
+                   sprung_mass=sprung_mass, sprung_cg=sprung_cg, sprung_inertia=sprung_inertia,
+                   static_loads=loads, understeer_gradient=K, front=front, rear=rear)
+
+
+def _sprung(deck: Deck):
+    """Body plus ballast (point masses): mass, centre and inertia about that centre."""
+    m = deck.body_mass
+    cg = deck.body_cg.copy()
+    if not deck.ballast:
+        return m, cg, deck.body_inertia.copy()
+    total = m + sum(item.mass for item in deck.ballast)
+    new_cg = (m * cg + sum(item.mass * item.position for item in deck.ballast)) / total
+
+    def shift(mass, r):
+        return mass * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+
+    inertia = deck.body_inertia + shift(m, cg - new_cg)
+    for item in deck.ballast:
+        inertia = inertia + shift(item.mass, item.position - new_cg)
+    return total, new_cg, inertia
+
+
+def _axle(deck: Deck, name: str, static_load: float) -> AxleDerived:
+    axle = deck.axle(name)
+    over = deck.overrides
+    linkage = DoubleWishbone(axle.hardpoints, axle.static_camber_deg, axle.static_toe_deg)
+    rates = linkage.rates()
+    mr = rates["motion_ratio"]
+    if mr <= 0.05:
+        raise ValueError(f"{deck.source}: suspension.{name}.hardpoints: the spring barely moves "
+                         f"with the wheel (motion ratio {mr:.3f}); check spring_lower/spring_upper")
+    t = 2 * axle.half_track
+    wheel_rate = over.get(f"wheel_rate_{name}", axle.spring_rate * mr ** 2)
+    damping = axle.damper.slope() * mr ** 2
+    roll_stiffness = over.get(f"roll_stiffness_{name}",
+                              (0.5 * wheel_rate + axle.anti_roll_bar_rate) * t ** 2)
+    contact = rates["contact"]
+    rc = over.get(f"roll_centre_height_{name}",
+                  roll_centre_height(contact[1], contact[2], rates["instant_centre"]))
+    ca = over.get(f"cornering_stiffness_{name}", 2 * deck.tyre.cornering_stiffness(static_load))
+    _, design = linkage.at_travel(0.0)
+    spring_force = (static_load - axle.unsprung_mass * G) / mr
+    return AxleDerived(track=t, motion_ratio=mr, wheel_rate=wheel_rate, damping_at_wheel=damping,
+                       roll_stiffness=roll_stiffness, roll_damping=0.5 * damping * t ** 2,
+                       roll_centre_height=rc, instant_centre=tuple(rates["instant_centre"]),
+                       camber_gain=rates["camber_gain"], bump_steer=rates["bump_steer"],
+                       cornering_stiffness=ca, static_wheel_load=static_load,
+                       spring_force_static=spring_force,
+                       spring_length_design=design["spring_length"],
+                       unsprung_mass=axle.unsprung_mass)
