@@ -95,6 +95,7 @@ class Wheel:
             markerNumbers=[mGround, self.mSpin], stiffness=0.0, damping=0.0,
             visualization=VObjectConnectorCoordinateSpringDamper(show=False)))
         self.begin_step()
+        self._applied_damping = 0.0
         self.spin_rate_rel = 0.0
         self.spin_axis = tuple(self.local_axis)
 
@@ -132,9 +133,14 @@ class Wheel:
         """Hand this step's contributions to Exudyn."""
         mbs.SetLoadParameter(self.lForce, "loadVector", self.force)
         mbs.SetLoadParameter(self.lTorque, "loadVector", self.torque)
-        mbs.SetLoadParameter(self.lSpin, "load",
-                             self.spin_torque + self.spin_damping * self.spin_rate_rel)
-        mbs.SetObjectParameter(self.oSpinDamper, "damping", self.spin_damping)
+        # Any damping is consistent with the correction below; re-set it only when it moves by
+        # more than 10 %, since parameter changes are what the step function pays for.
+        c = self.spin_damping
+        c0 = self._applied_damping
+        if abs(c - c0) > 0.1 * c0 or (c == 0.0) != (c0 == 0.0):
+            mbs.SetObjectParameter(self.oSpinDamper, "damping", c)
+            self._applied_damping = c0 = c
+        mbs.SetLoadParameter(self.lSpin, "load", self.spin_torque + c0 * self.spin_rate_rel)
 
     def add_friction_torque(self, capacity: float, step: float, lock_rate: float = 0.1):
         """Add a friction torque (a brake) between the wheel and its carrier for this step.
@@ -244,7 +250,9 @@ class FialaTyre:
         t[1] += gyro[1]
         t[2] += gyro[2]
         if not state.in_contact:
-            self._set_radial(mbs, 0.0, 0.0, 0.0)
+            self._set_radial(mbs, 0.0, 0.0)
+            k_lin, c_lin = self._radial
+            wheel.force[2] += k_lin * (centre[2] - self._road_z - self._radial_offset) + c_lin * velocity[2]
             self.fx = self.fy = self.fz = self.mz = 0.0
             self.kappa = self.alpha = 0.0
             self.kappa_state *= 0.0
@@ -252,16 +260,16 @@ class FialaTyre:
             self.loaded_radius = p.unloaded_radius
             return
         fz = normal_load(state, p.vertical_stiffness, p.vertical_damping)
+        height = centre[2] - self._road_z
         if fz > 0.0:
             # d(Fz)/dz = -kz / cos, d(Fz)/d(vz) = -cz / cos (cos of the radius from vertical).
-            inv_cos = state.loaded_radius / (centre[2] - road.height(centre[0], centre[1]))
-            k_lin = p.vertical_stiffness * inv_cos
-            c_lin = p.vertical_damping * inv_cos
-            self._set_radial(mbs, k_lin, c_lin, centre[2] - road.height(*self._road_xy))
-            fz_explicit = fz + c_lin * velocity[2]
+            inv_cos = state.loaded_radius / height
+            self._set_radial(mbs, p.vertical_stiffness * inv_cos, p.vertical_damping * inv_cos)
         else:
-            self._set_radial(mbs, 0.0, 0.0, 0.0)
-            fz_explicit = 0.0
+            self._set_radial(mbs, 0.0, 0.0)
+        # What the radial spring-damper already applies at this state is taken off the load.
+        k_lin, c_lin = self._radial
+        fz_nz = k_lin * (height - self._radial_offset) + c_lin * velocity[2]
         r = state.loaded_radius
         speed = abs(state.vx)
         # The spin's implicit damper sees the end of the step; so must its slip: the body's
@@ -279,8 +287,6 @@ class FialaTyre:
         fx, fy, mz, dfx = fiala_point(p, fz, kappa, alpha, mu)
         my = rolling_resistance_moment(state, p.rolling_resistance, fz)
         force, moment = wheel_wrench(state, centre, s, fx, fy, fz, mz, my)
-        # The radial spring carries Fz - fz_explicit; the moment of Fz about C stays here.
-        fz_nz = fz_explicit - fz
         # The moment's spin component drives the spin node; the rest is borne by the carrier.
         m_spin = moment[0] * s[0] + moment[1] * s[1] + moment[2] * s[2]
         f = wheel.force
@@ -290,9 +296,10 @@ class FialaTyre:
         t[0] += moment[0] - m_spin * s[0]
         t[1] += moment[1] - m_spin * s[1]
         t[2] += moment[2] - m_spin * s[2]
-        wheel.spin_torque += m_spin + r * dfx * dkappa_domega * dvx / r
-        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega, plus the rolling resistance fade.
+        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade;
+        # d(m_spin)/d(vx) = c / r.
         c = r * dfx * dkappa_domega
+        wheel.spin_torque += m_spin + c * dvx / r
         if abs(state.spin_rate * r) < 1.0:
             c += p.rolling_resistance * fz * r
         wheel.spin_damping += c
@@ -326,34 +333,43 @@ class FialaTyre:
     def static_support(self, mbs, active: bool):
         """Make the radial spring stand in for the whole tyre in a static solve, or hand it back.
 
-        Active, the spring has the tyre's vertical stiffness with zero force at the unloaded
-        radius and stiff horizontal terms that hold the contact point in place, so
+        Active, the spring gives the tyre's radial load kz (R0 - z / cos(inclination)) at the
+        design inclination, with stiff horizontal terms that hold the contact point in place, so
         ``SolveStatic`` finds the equilibrium on the tyres without the step function. Inactive,
-        `update` sets it every step to the linearisation of the radial load.
+        `update` sets it to the linearisation of the radial load.
         """
         if active:
-            k = self.params.vertical_stiffness
+            sz = self.wheel.local_axis[2]
+            cos = math.sqrt(max(1e-12, 1.0 - sz * sz))
+            k = self.params.vertical_stiffness / cos
             mbs.SetObjectParameter(self.oRadial, "stiffness", [10.0 * k, 10.0 * k, k])
             mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, 0.0])
-            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self.params.unloaded_radius])
+            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self.params.unloaded_radius * cos])
         else:
             mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, 0.0])
+            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self._radial_offset])
+        self._radial = (0.0, 0.0)
 
     def _add_radial_spring(self, mbs):
         x, y, z = self.wheel.design_centre
-        self._road_xy = (x, y)
-        nGround = mbs.AddNode(NodePointGround(referenceCoordinates=[x, y, self.road.height(x, y)]))
+        self._road_z = self.road.height(x, y)
+        self._radial_offset = z - self._road_z
+        nGround = mbs.AddNode(NodePointGround(referenceCoordinates=[x, y, self._road_z]))
         mGround = mbs.AddMarker(MarkerNodePosition(nodeNumber=nGround))
         return mbs.AddObject(ObjectConnectorCartesianSpringDamper(
             markerNumbers=[mGround, self.wheel.mCentre], stiffness=[0.0] * 3,
-            damping=[0.0] * 3, offset=[0.0, 0.0, 0.0],
+            damping=[0.0] * 3, offset=[0.0, 0.0, self._radial_offset],
             visualization=VObjectConnectorCartesianSpringDamper(show=False)))
 
-    def _set_radial(self, mbs, stiffness, damping, height):
-        """Radial spring linearised at the step's start: zero force there, slopes k and c."""
-        if stiffness != self._radial[0] or damping != self._radial[1]:
+    def _set_radial(self, mbs, stiffness, damping):
+        """Slopes of the radial spring-damper; re-set only when they move by more than 10 %.
+
+        Any slopes are consistent (what the connector applies at the step's start is taken off
+        the explicit load); they only decide how implicitly the radial load is integrated.
+        """
+        k0, c0 = self._radial
+        if (abs(stiffness - k0) > 0.1 * k0 or abs(damping - c0) > 0.1 * c0
+                or (stiffness == 0.0) != (k0 == 0.0)):
             mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, stiffness])
             mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, damping])
             self._radial = (stiffness, damping)
-        if stiffness != 0.0:
-            mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, height])

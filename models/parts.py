@@ -1,0 +1,167 @@
+"""Parts every rung shares: chassis, wheel with its Fiala tyre, steering coupler, driveline
+(the lecture's dummy transmission part and its couplers), brakes.
+
+Parts only add items to the `mbs` they are given.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+import exudyn as exu
+from exudyn.itemInterface import (LoadCoordinate, LoadTorqueVector, MarkerBodiesRelativeRotationCoordinate,
+                                  MarkerBodyRigid, MarkerNodeCoordinate, Node1D, NodePointGround,
+                                  ObjectConnectorCoordinate, ObjectRotationalMass1D,
+                                  VObjectConnectorCoordinate)
+from exudyn.rigidBodyUtilities import RigidBodyInertia
+
+from fidelity.deck import Deck
+from fidelity.derive import Derived
+from fidelity.kinematics import spin_axis
+from tyres.exudyn_element import FialaTyre, Wheel
+
+GRAVITY = [0.0, 0.0, -9.81]
+# Euler parameters: no spinning rigid bodies here (wheel spin is a node), so no numerical
+# damping is needed, unlike rotation vectors (EXUDYN-NOTES.md).
+NODE_TYPE = exu.NodeType.RotationEulerParameters
+
+
+def rigid_body(mbs, name: str, mass: float, inertia, position, rigid_nodes: list):
+    """A rigid body at `position` (its centre of mass) with a 3x3 `inertia` about it."""
+    inertia = np.asarray(inertia, dtype=float)
+    if inertia.shape == (3,):
+        inertia = np.diag(inertia)
+    b = mbs.CreateRigidBody(name=name, inertia=RigidBodyInertia(mass=mass, inertiaTensor=inertia),
+                            referencePosition=list(map(float, position)), gravity=GRAVITY,
+                            nodeType=NODE_TYPE, show=False)
+    rigid_nodes.append(mbs.GetObject(b)["nodeNumber"])
+    return b
+
+
+def chassis(mbs, derived: Derived, rigid_nodes: list):
+    """The sprung body (with ballast), node at the sprung CG."""
+    return rigid_body(mbs, "chassis", derived.sprung_mass, derived.sprung_inertia,
+                      derived.sprung_cg, rigid_nodes)
+
+
+def wheel_position(deck: Deck, name: str) -> np.ndarray:
+    """Design wheel centre of wheel `name` (fl, fr, rl, rr)."""
+    axle = deck.front if name[0] == "f" else deck.rear
+    wc = axle.wheel_centre.copy()
+    if name[1] == "r":
+        wc[1] = -wc[1]
+    return wc
+
+
+def wheel_axis(deck: Deck, name: str) -> np.ndarray:
+    """Design spin axis (pointing left) of wheel `name`, from the static alignment."""
+    axle = deck.front if name[0] == "f" else deck.rear
+    return spin_axis(axle.static_camber_deg, axle.static_toe_deg, +1 if name[1] == "l" else -1)
+
+
+def wheel_and_tyre(mbs, deck: Deck, name: str, carrier, carrier_position, road=None,
+                   transient: bool = False, extra_spin_inertia: float = 0.0):
+    """A wheel on `carrier` (whose reference point is at `carrier_position`) and its tyre."""
+    axle = deck.front if name[0] == "f" else deck.rear
+    centre = wheel_position(deck, name)
+    wheel = Wheel(mbs, carrier, centre - np.asarray(carrier_position), wheel_axis(deck, name),
+                  axle.wheel_spin_inertia + extra_spin_inertia, centre, name)
+    return wheel, FialaTyre(mbs, wheel, deck.tyre, road=road, transient=transient)
+
+
+class HandWheel:
+    """Hand-wheel coordinate held to ground by a constraint whose offset the driver sets.
+
+    The road wheels (or the rack) are coupled to it; during the static solve its angle is 0,
+    which locks the steering as in the lecture.
+    """
+
+    def __init__(self, mbs, deck: Deck):
+        self.nHand = mbs.AddNode(Node1D(referenceCoordinates=[0.0], name="handwheel"))
+        mbs.AddObject(ObjectRotationalMass1D(inertia=deck.column_inertia, nodeNumber=self.nHand))
+        self.mHand = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.nHand, coordinate=0))
+        mGround = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()),
+                                                     coordinate=0))
+        # q_ground = q_hand - offset: offset is the hand-wheel angle.
+        self.oHold = mbs.AddObject(ObjectConnectorCoordinate(
+            markerNumbers=[mGround, self.mHand], offset=0.0,
+            visualization=VObjectConnectorCoordinate(show=False)))
+        self.angle = 0.0
+
+    def set(self, mbs, angle: float):
+        if angle != self.angle:
+            mbs.SetObjectParameter(self.oHold, "offset", float(angle))
+            self.angle = angle
+
+
+def steer_coupler(mbs, hand: HandWheel, body0, body1, ratio: float):
+    """Couple the relative rotation of `body1` about body0's z axis to the hand wheel / `ratio`."""
+    mRel = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(bodyNumbers=[body0, body1],
+                                                                axis0=[0.0, 0.0, 1.0]))
+    # q_rel = (1 / ratio) q_hand
+    return mbs.AddObject(ObjectConnectorCoordinate(
+        markerNumbers=[mRel, hand.mHand], factor1=1.0 / ratio,
+        visualization=VObjectConnectorCoordinate(show=False)))
+
+
+class Driveline:
+    """The speed controller's transmission: the lecture's dummy part and its couplers.
+
+    Spool: a transmission rotor (a one-coordinate node at the body CG, about the body's y axis)
+    coupled 1:1 to each driven wheel's spin; the controller's torque acts between it and the
+    body. Open differential: the torque is split equally between the driven wheels (the
+    defining property of an open differential), and the transmission inertia is shared
+    between them (added to their spin inertia by the builder, see `spin_inertia_share`).
+    """
+
+    def __init__(self, mbs, deck: Deck, chassis_body, wheels: dict):
+        self.driven = {"front": ("fl", "fr"), "rear": ("rl", "rr"),
+                       "all": ("fl", "fr", "rl", "rr")}[deck.driven_axle]
+        self.kind = deck.differential
+        self.mBody = mbs.AddMarker(MarkerBodyRigid(bodyNumber=chassis_body))
+        self.lReaction = mbs.AddLoad(LoadTorqueVector(markerNumber=self.mBody, loadVector=[0.0] * 3,
+                                                      bodyFixed=True))
+        self.nRotor = None
+        if self.kind == "spool":
+            self.nRotor = mbs.AddNode(Node1D(referenceCoordinates=[0.0], name="transmission"))
+            mbs.AddObject(ObjectRotationalMass1D(inertia=deck.transmission_inertia,
+                                                 nodeNumber=self.nRotor))
+            mRotor = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.nRotor, coordinate=0))
+            self.lDrive = mbs.AddLoad(LoadCoordinate(markerNumber=mRotor, load=0.0))
+            for name in self.driven:
+                mbs.AddObject(ObjectConnectorCoordinate(
+                    markerNumbers=[wheels[name].mSpin, mRotor],
+                    visualization=VObjectConnectorCoordinate(show=False)))
+        self.torque = 0.0
+
+    @staticmethod
+    def spin_inertia_share(deck: Deck, name: str) -> float:
+        """Transmission inertia added to wheel `name`'s spin inertia (open differential)."""
+        driven = {"front": ("fl", "fr"), "rear": ("rl", "rr"), "all": ("fl", "fr", "rl", "rr")}
+        if deck.differential != "open" or name not in driven[deck.driven_axle]:
+            return 0.0
+        return deck.transmission_inertia / len(driven[deck.driven_axle])
+
+    def apply(self, mbs, torque: float, wheels: dict):
+        """Drive torque [N m] between transmission and body for this step."""
+        if self.kind == "spool":
+            if torque != self.torque:
+                mbs.SetLoadParameter(self.lDrive, "load", float(torque))
+        else:
+            share = torque / len(self.driven)
+            for name in self.driven:
+                wheels[name].spin_torque += share
+        if torque != self.torque:
+            # Reaction on the body about its own y axis.
+            mbs.SetLoadParameter(self.lReaction, "loadVector", [0.0, -float(torque), 0.0])
+            self.torque = torque
+
+    def set_initial_rate(self, mbs, rate: float):
+        if self.nRotor is not None:
+            mbs.SetNodeParameter(self.nRotor, "initialVelocities", [float(rate)])
+
+
+def brake_capacity(deck: Deck) -> dict:
+    """Brake torque per wheel at full pedal [N m]."""
+    front = 0.5 * deck.brake_torque_per_pedal * deck.brake_front_fraction
+    rear = 0.5 * deck.brake_torque_per_pedal * (1.0 - deck.brake_front_fraction)
+    return {"fl": front, "fr": front, "rl": rear, "rr": rear}

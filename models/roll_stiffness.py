@@ -1,0 +1,95 @@
+"""Roll-stiffness rung: one axle part per axle, hinged to the body on the roll axis.
+
+Each axle part turns about the line through the front and rear roll centres (revolute joint at
+its own roll centre), against a torsional spring-damper of the derived axle roll stiffness
+(springs and anti-roll bar at the wheels) and roll damping. There is no heave or pitch travel
+of the suspension: the tyres alone give the body its ride. Front wheels turn on knuckles about
+vertical steer axes through the wheel centres, coupled to the hand wheel through the steering
+ratio.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from fidelity.deck import Deck
+from fidelity.derive import derive
+from fidelity.vehicle import Vehicle
+from models import register
+from models.parts import (Driveline, HandWheel, brake_capacity, chassis, rigid_body,
+                          steer_coupler, wheel_and_tyre, wheel_position)
+
+# Share of an axle's unsprung mass given to the axle part when knuckles carry the wheels.
+BEAM_SHARE = 0.1
+
+
+@register("roll_stiffness")
+def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
+    """Add the roll-stiffness model of `deck` to `mbs`.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        Empty system to build into.
+    deck : Deck
+        The vehicle.
+    road : tyres.contact.Road, optional
+        Road under all tyres (flat, mu 1 by default).
+    transient_tyres : bool
+        Use the tyres' relaxation-length option.
+
+    Returns
+    -------
+    Vehicle
+    """
+    d = derive(deck)
+    rigid_nodes = []
+    bChassis = chassis(mbs, d, rigid_nodes)
+    hand = HandWheel(mbs, deck)
+    rc_front = np.array([0.0, 0.0, d.front.roll_centre_height])
+    rc_rear = np.array([-deck.wheelbase, 0.0, d.rear.roll_centre_height])
+    roll_axis = (rc_front - rc_rear) / np.linalg.norm(rc_front - rc_rear)
+    wheels, tyres = {}, {}
+    for axle_name, rc in (("front", rc_front), ("rear", rc_rear)):
+        axle = deck.axle(axle_name)
+        ad = d.axle(axle_name)
+        tag = axle_name[0]
+        centres = {s: wheel_position(deck, tag + s) for s in ("l", "r")}
+        mid = 0.5 * (centres["l"] + centres["r"])
+        m_u = axle.unsprung_mass
+        i_u = np.array(axle.unsprung_inertia)
+        half = 0.5 * ad.track
+        steered = axle_name == "front"
+        if steered:
+            m_beam = BEAM_SHARE * 2 * m_u
+            i_beam = m_beam * np.array([ad.track ** 2 / 12, 0.01, ad.track ** 2 / 12]) + 0.01
+        else:
+            m_beam = 2 * m_u
+            i_beam = 2 * i_u + 2 * m_u * np.array([half ** 2, 0.0, half ** 2])
+        bAxle = rigid_body(mbs, f"axle_{axle_name}", m_beam, i_beam, mid, rigid_nodes)
+        mbs.CreateRevoluteJoint(name=f"roll_{axle_name}", itemNumbers=[bChassis, bAxle],
+                                position=rc.tolist(), axis=roll_axis.tolist(), show=False)
+        mbs.CreateTorsionalSpringDamper(name=f"roll_spring_{axle_name}", itemNumbers=[bChassis, bAxle],
+                                        position=rc.tolist(), axis=roll_axis.tolist(),
+                                        stiffness=ad.roll_stiffness, damping=ad.roll_damping,
+                                        show=False)
+        for side in ("l", "r"):
+            name = tag + side
+            centre = centres[side]
+            if steered:
+                m_k = 0.5 * (2 * m_u - m_beam)
+                bKnuckle = rigid_body(mbs, f"knuckle_{name}", m_k, i_u * m_k / m_u, centre, rigid_nodes)
+                mbs.CreateRevoluteJoint(name=f"steer_{name}", itemNumbers=[bAxle, bKnuckle],
+                                        position=centre.tolist(), axis=[0.0, 0.0, 1.0], show=False)
+                steer_coupler(mbs, hand, bAxle, bKnuckle, deck.steering_ratio)
+                carrier, carrier_pos = bKnuckle, centre
+            else:
+                carrier, carrier_pos = bAxle, mid
+            wheels[name], tyres[name] = wheel_and_tyre(
+                mbs, deck, name, carrier, carrier_pos, road=road, transient=transient_tyres,
+                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+    driveline = Driveline(mbs, deck, bChassis, wheels)
+    return Vehicle(rung="roll_stiffness", deck=deck, derived=d, bChassis=bChassis, wheels=wheels,
+                   tyres=tyres, steering=hand, driveline=driveline,
+                   brake_capacity=brake_capacity(deck), rigid_nodes=rigid_nodes,
+                   notes=["no heave or pitch travel of the suspension (tyres only)",
+                          "no camber change with roll; parallel steer on vertical axes"])
