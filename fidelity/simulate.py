@@ -231,6 +231,10 @@ def solver_settings(end_time: float, step: float) -> exu.SimulationSettings:
     ss.timeIntegration.numberOfSteps = int(round(end_time / step))
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.newton.useModifiedNewton = True
+    # The chassis' Euler-parameter mass matrix turns with yaw, so a Jacobian from the straight
+    # run slows convergence in a turn: renew it as soon as two iterations are not enough
+    # (measured: 5.9 -> about 2 iterations per step, 22x -> 26x real time).
+    ss.timeIntegration.newton.maxModifiedNewtonIterations = 2
     ss.timeIntegration.newton.relativeTolerance = 1e-7
     ss.timeIntegration.generalizedAlpha.spectralRadius = 0.8
     ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = True

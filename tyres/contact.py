@@ -118,41 +118,41 @@ def contact_kinematics(centre, velocity, omega, spin_axis, unloaded_radius: floa
     """
     n = (0.0, 0.0, 1.0)
     sx, sy, sz = spin_axis
-    x_raw = (sy, -sx, 0.0)   # s x n for n = z
-    norm_x = math.hypot(x_raw[0], x_raw[1])
-    spin_rate = _dot(omega, spin_axis)
+    wx, wy, wz = omega
+    vcx, vcy, vcz = velocity
+    norm_x = math.hypot(sx, sy)           # |s x n| for n = z
+    spin_rate = wx * sx + wy * sy + wz * sz
     inclination = -math.asin(max(-1.0, min(1.0, sz)))
     if norm_x < 1e-9:
         return ContactState(False, 0.0, 0.0, tuple(centre), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), n,
                             unloaded_radius, 0.0, 0.0, spin_rate, 0.0, 0.0, inclination)
-    x_c = (x_raw[0] / norm_x, x_raw[1] / norm_x, 0.0)
-    y_c = (-x_c[1], x_c[0], 0.0)   # n x x_c
-    # Downward radius in the wheel plane: -n with its component along s removed.
-    r_dir = (sz * sx, sz * sy, -1.0 + sz * sz)
-    r_norm = math.sqrt(_dot(r_dir, r_dir))
-    r_dir = (r_dir[0] / r_norm, r_dir[1] / r_norm, r_dir[2] / r_norm)
+    xcx, xcy = sy / norm_x, -sx / norm_x   # x_c = s x n / |s x n|; y_c = n x x_c = (-xcy, xcx, 0)
+    # Downward radius in the wheel plane: -n with its component along s removed, normalised;
+    # its length is |(sz sx, sz sy, sz^2 - 1)| = norm_x, and its cosine to -n is norm_x.
+    cos_down = norm_x
     height = centre[2] - road_height
-    cos_down = -r_dir[2]
     loaded_radius = height / cos_down
     penetration = unloaded_radius - loaded_radius
     if penetration <= 0.0 or height <= 0.0:
-        return ContactState(False, 0.0, 0.0, tuple(centre), x_c, y_c, n, unloaded_radius,
-                            _dot(velocity, x_c), _dot(velocity, y_c), spin_rate, 0.0, 0.0,
-                            inclination)
-    r = (r_dir[0] * loaded_radius, r_dir[1] * loaded_radius, r_dir[2] * loaded_radius)
-    point = (centre[0] + r[0], centre[1] + r[1], road_height)
-    # The contact point moves with the wheel but not with its spin.
-    carrier_omega = (omega[0] - spin_rate * sx, omega[1] - spin_rate * sy, omega[2] - spin_rate * sz)
-    w_r = _cross(carrier_omega, r)
-    v_p = (velocity[0] + w_r[0], velocity[1] + w_r[1], velocity[2] + w_r[2])
-    vx = _dot(v_p, x_c)
-    vy = _dot(v_p, y_c)
-    penetration_rate = -velocity[2] / cos_down
+        return ContactState(False, 0.0, 0.0, tuple(centre), (xcx, xcy, 0.0), (-xcy, xcx, 0.0), n,
+                            unloaded_radius, vcx * xcx + vcy * xcy, -vcx * xcy + vcy * xcx,
+                            spin_rate, 0.0, 0.0, inclination)
+    scale = loaded_radius / norm_x
+    rx, ry, rz = sz * sx * scale, sz * sy * scale, -norm_x * norm_x * scale
+    point = (centre[0] + rx, centre[1] + ry, road_height)
+    # The contact point moves with the wheel but not with its spin: v_P = v_C + w_c x r.
+    cwx, cwy, cwz = wx - spin_rate * sx, wy - spin_rate * sy, wz - spin_rate * sz
+    vpx = vcx + cwy * rz - cwz * ry
+    vpy = vcy + cwz * rx - cwx * rz
+    vx = vpx * xcx + vpy * xcy
+    vy = -vpx * xcy + vpy * xcx
+    penetration_rate = -vcz / cos_down
     ref_speed = max(abs(vx), LOW_SPEED)
     kappa = (spin_rate * loaded_radius - vx) / ref_speed
     alpha = math.atan2(vy, ref_speed)
-    return ContactState(True, penetration, penetration_rate, point, x_c, y_c, n, loaded_radius,
-                        vx, vy, spin_rate, kappa, alpha, inclination)
+    return ContactState(True, penetration, penetration_rate, point, (xcx, xcy, 0.0),
+                        (-xcy, xcx, 0.0), n, loaded_radius, vx, vy, spin_rate, kappa, alpha,
+                        inclination)
 
 
 def normal_load(state: ContactState, stiffness: float, damping: float) -> float:

@@ -28,7 +28,7 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVec
                                   VObjectConnectorCartesianSpringDamper,
                                   VObjectConnectorCoordinateSpringDamper)
 
-from tyres.contact import (FlatRoad, Road, contact_kinematics, normal_load,
+from tyres.contact import (LOW_SPEED, FlatRoad, Road, contact_kinematics, normal_load,
                            rolling_resistance_moment, wheel_wrench)
 from tyres.fiala import FialaParameters, fiala_point
 
@@ -64,9 +64,10 @@ class Wheel:
     Notes
     -----
     Each step, contributors (tyre, brake) add to ``force``, ``torque`` (on the carrier, global
-    frame), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; `apply`
-    hands them to Exudyn. The spin damping acts implicitly; the explicit torque is corrected so
-    that the total is spin_torque - spin_damping (omega - omega_n).
+    frame), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; the tyre
+    sets ``spin_drift`` [rad/s], the change of spin rate over the step at which its slip would
+    stay constant. `apply` hands them to Exudyn: the spin torque over the step is
+    spin_torque - c_a (omega_end - omega - spin_drift), c_a the applied damping.
     """
 
     def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
@@ -128,19 +129,23 @@ class Wheel:
         self.torque = [0.0, 0.0, 0.0]
         self.spin_torque = 0.0
         self.spin_damping = 0.0
+        self.spin_drift = 0.0
 
     def apply(self, mbs):
         """Hand this step's contributions to Exudyn."""
         mbs.SetLoadParameter(self.lForce, "loadVector", self.force)
         mbs.SetLoadParameter(self.lTorque, "loadVector", self.torque)
-        # Any damping is consistent with the correction below; re-set it only when it moves by
-        # more than 10 %, since parameter changes are what the step function pays for.
+        # The applied damping c_a need not equal the linearisation c: the explicit part is
+        # corrected so that the torque over the step is T - c_a (omega_end - omega - drift),
+        # exact in steady acceleration for any c_a, stable for c_a > c / 2. Keeping c_a fixed
+        # keeps the solver's Jacobian valid (modified Newton then needs 1-2 iterations).
         c = self.spin_damping
         c0 = self._applied_damping
-        if abs(c - c0) > 0.1 * c0 or (c == 0.0) != (c0 == 0.0):
+        if c > 1.25 * c0 or c < 0.5 * c0:
             mbs.SetObjectParameter(self.oSpinDamper, "damping", c)
             self._applied_damping = c0 = c
-        mbs.SetLoadParameter(self.lSpin, "load", self.spin_torque + c0 * self.spin_rate_rel)
+        mbs.SetLoadParameter(self.lSpin, "load",
+                             self.spin_torque + c0 * (self.spin_rate_rel + self.spin_drift))
 
     def add_friction_torque(self, capacity: float, step: float, lock_rate: float = 0.1):
         """Add a friction torque (a brake) between the wheel and its carrier for this step.
@@ -255,8 +260,8 @@ class FialaTyre:
             wheel.force[2] += k_lin * (centre[2] - self._road_z - self._radial_offset) + c_lin * velocity[2]
             self.fx = self.fy = self.fz = self.mz = 0.0
             self.kappa = self.alpha = 0.0
-            self.kappa_state *= 0.0
-            self.alpha_state *= 0.0
+            self.kappa_state = 0.0
+            self.alpha_state = 0.0
             self.loaded_radius = p.unloaded_radius
             return
         fz = normal_load(state, p.vertical_stiffness, p.vertical_damping)
@@ -282,7 +287,7 @@ class FialaTyre:
             alpha = self._relax_alpha(state, speed, step)
         else:
             kappa, alpha = state.kappa, state.alpha
-            dkappa_domega = r / max(speed, 1.0)
+            dkappa_domega = r / max(speed, LOW_SPEED)
         mu = road.mu(state.point[0], state.point[1])
         fx, fy, mz, dfx = fiala_point(p, fz, kappa, alpha, mu)
         my = rolling_resistance_moment(state, p.rolling_resistance, fz)
@@ -296,10 +301,10 @@ class FialaTyre:
         t[0] += moment[0] - m_spin * s[0]
         t[1] += moment[1] - m_spin * s[1]
         t[2] += moment[2] - m_spin * s[2]
-        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade;
-        # d(m_spin)/d(vx) = c / r.
+        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade.
         c = r * dfx * dkappa_domega
-        wheel.spin_torque += m_spin + c * dvx / r
+        wheel.spin_torque += m_spin
+        wheel.spin_drift = dvx / r
         if abs(state.spin_rate * r) < 1.0:
             c += p.rolling_resistance * fz * r
         wheel.spin_damping += c
