@@ -99,11 +99,12 @@ def _euler(rot):
 
 def _read_channels(mbs, vehicle: Vehicle, t: float) -> dict:
     b = vehicle.bChassis
-    p = mbs.GetObjectOutputBody(b, _OUT.Position, [0.0, 0.0, 0.0])
-    v = mbs.GetObjectOutputBody(b, _OUT.Velocity, [0.0, 0.0, 0.0])
-    a = mbs.GetObjectOutputBody(b, _OUT.Acceleration, [0.0, 0.0, 0.0])
-    w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, [0.0, 0.0, 0.0])
-    rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, [0.0, 0.0, 0.0])
+    origin = [0.0, 0.0, 0.0]
+    p = mbs.GetObjectOutputBody(b, _OUT.Position, origin).tolist()
+    v = mbs.GetObjectOutputBody(b, _OUT.Velocity, origin).tolist()
+    a = mbs.GetObjectOutputBody(b, _OUT.Acceleration, origin).tolist()
+    w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, origin).tolist()
+    rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, origin).tolist()
     yaw, pitch, roll = _euler(rot)
     c, s = math.cos(yaw), math.sin(yaw)
     vx = c * v[0] + s * v[1]
@@ -235,7 +236,7 @@ def solver_settings(end_time: float, step: float) -> exu.SimulationSettings:
     # run slows convergence in a turn: renew it as soon as two iterations are not enough
     # (measured: 5.9 -> about 2 iterations per step, 22x -> 26x real time).
     ss.timeIntegration.newton.maxModifiedNewtonIterations = 2
-    ss.timeIntegration.newton.relativeTolerance = 1e-7
+    ss.timeIntegration.newton.relativeTolerance = 1e-6
     ss.timeIntegration.generalizedAlpha.spectralRadius = 0.8
     ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse

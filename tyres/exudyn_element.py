@@ -111,17 +111,17 @@ class Wheel:
         """
         b = self.carrier
         lp = self.local_position
-        centre = mbs.GetObjectOutputBody(b, _OUT.Position, lp)
-        velocity = mbs.GetObjectOutputBody(b, _OUT.Velocity, lp)
-        rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, lp)
-        w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, lp)
+        # Plain floats from here on: numpy scalars make the arithmetic below several times slower.
+        centre = mbs.GetObjectOutputBody(b, _OUT.Position, lp).tolist()
+        velocity = mbs.GetObjectOutputBody(b, _OUT.Velocity, lp).tolist()
+        rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, lp).tolist()
+        w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, lp).tolist()
         s = _matvec(rot, self.local_axis)
         self.spin_axis = s
-        rate = mbs.GetNodeOutput(self.nSpin, _OUT.Coordinates_t)
-        rate = float(rate[0]) if hasattr(rate, "__len__") else float(rate)
+        rate = float(mbs.GetNodeOutput(self.nSpin, _OUT.Coordinates_t))   # a float for Node1D
         self.spin_rate_rel = rate
         omega_wheel = (w[0] + rate * s[0], w[1] + rate * s[1], w[2] + rate * s[2])
-        return centre, velocity, omega_wheel, s, (w[0], w[1], w[2])
+        return centre, velocity, omega_wheel, s, w
 
     def begin_step(self):
         """Clear this step's contributions."""

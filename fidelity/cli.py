@@ -1,0 +1,152 @@
+"""`compare-fidelity`: one deck, several rungs, one manoeuvre; and the tyre rig.
+
+    compare-fidelity [DECK] [--manoeuvre NAME] [--param KEY=VALUE ...] [--fidelity LIST] [--out DIR]
+    compare-fidelity tyre [FILE] [--out DIR]
+
+Bad input exits with status 2 and one line naming the file or option, the key and what was
+expected. A run that fails numerically is reported (when and why), the other rungs' results
+are still written, and the exit status is 1.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+SUBCOMMANDS = ("tyre",)
+
+
+def _parse_params(items: list[str]) -> dict:
+    params = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"--param {item!r}: expected KEY=VALUE")
+        key, value = item.split("=", 1)
+        try:
+            params[key.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--param {key.strip()}: expected a number, got {value!r}") from None
+    return params
+
+
+def _compare_parser() -> argparse.ArgumentParser:
+    from manoeuvres import CATALOGUE
+    from models import rungs
+
+    p = argparse.ArgumentParser(
+        prog="compare-fidelity",
+        description="Build one vehicle deck at several levels of model fidelity, run a "
+                    "manoeuvre on each and report the handling metrics, their deviation from "
+                    "the linkage model, and the cost.",
+        epilog="Other commands: 'compare-fidelity tyre [FILE]' plots a tyre property file's "
+               "characteristics (see 'compare-fidelity tyre --help').")
+    p.add_argument("deck", nargs="?", default="sedan",
+                   help="vehicle deck: a YAML file or the name of a shipped deck (default: sedan)")
+    p.add_argument("--manoeuvre", "-m", default="step_steer", choices=sorted(CATALOGUE),
+                   help="manoeuvre to run (default: step_steer)")
+    p.add_argument("--param", "-p", action="append", metavar="KEY=VALUE", default=[],
+                   help="manoeuvre parameter, repeatable (e.g. -p speed_kmh=80 -p handwheel_deg=40)")
+    p.add_argument("--fidelity", "-f", default="all", metavar="LIST",
+                   help=f"comma-separated rungs or 'all' (available: {', '.join(rungs())})")
+    p.add_argument("--deck-param", action="append", metavar="KEY.PATH=VALUE", default=[],
+                   help="override a deck value before validation (e.g. body.mass=1600)")
+    p.add_argument("--step", type=float, default=None, metavar="SECONDS",
+                   help="integration time step (default: 0.005)")
+    p.add_argument("--out", "-o", type=Path, default=None,
+                   help="output folder (default: results/<deck>/<manoeuvre>/)")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
+    return p
+
+
+def _tyre_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="compare-fidelity tyre",
+        description="Tyre test rig: Fy against slip angle and Fx against slip ratio at several "
+                    "loads and road friction levels, and Fy against Fz at fixed slip angles.")
+    p.add_argument("file", nargs="?", default=None,
+                   help="tyre property file (.tir or .yaml); default: the sedan deck's tyre")
+    p.add_argument("--out", "-o", type=Path, default=Path("results") / "tyre",
+                   help="output folder (default: results/tyre/)")
+    return p
+
+
+def _fail(message: str) -> int:
+    print(f"compare-fidelity: error: {message}", file=sys.stderr)
+    return 2
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "tyre":
+        return _tyre(argv[1:])
+    return _compare(argv)
+
+
+def _tyre(argv) -> int:
+    from tyres import TyreFileError, load_tyre
+    from tyres.rig import run_rig
+
+    args = _tyre_parser().parse_args(argv)
+    if args.file is None:
+        from fidelity.deck import DeckError, load_deck
+        try:
+            path = load_deck("sedan").tyre_file
+        except DeckError as exc:
+            return _fail(str(exc))
+    else:
+        path = Path(args.file)
+    try:
+        tyre = load_tyre(path)
+    except TyreFileError as exc:
+        return _fail(str(exc))
+    written = run_rig(tyre, path.stem, args.out)
+    for f in written:
+        print(f)
+    return 0
+
+
+def _compare(argv) -> int:
+    from fidelity.compare import format_table, run_comparison, write_outputs
+    from fidelity.deck import DeckError, load_deck
+    from fidelity.simulate import DEFAULT_STEP
+    from manoeuvres import make
+    from models import rungs
+
+    args = _compare_parser().parse_args(argv)
+    try:
+        deck_overrides = {}
+        for item in args.deck_param:
+            if "=" not in item:
+                raise ValueError(f"--deck-param {item!r}: expected KEY.PATH=VALUE")
+            key, value = item.split("=", 1)
+            import yaml
+            deck_overrides[key.strip()] = yaml.safe_load(value)
+        deck = load_deck(args.deck, deck_overrides)
+        manoeuvre = make(args.manoeuvre, _parse_params(args.param))
+        available = rungs()
+        chosen = available if args.fidelity == "all" else [f.strip() for f in args.fidelity.split(",") if f.strip()]
+        for f in chosen:
+            if f not in available:
+                raise ValueError(f"--fidelity {f!r}: expected one of {', '.join(available)} or 'all'")
+        if not chosen:
+            raise ValueError("--fidelity: expected at least one rung")
+        step = DEFAULT_STEP if args.step is None else args.step
+        if not 0.0 < step <= 0.02:
+            raise ValueError(f"--step {step}: expected 0 < step <= 0.02 s")
+    except (DeckError, ValueError) as exc:
+        return _fail(str(exc))
+
+    out = args.out or Path("results") / deck.name / manoeuvre.name
+    progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
+    comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=progress)
+    written = write_outputs(comp, out)
+    print(format_table(comp))
+    print(f"\nwrote {len(written)} files to {out}/")
+    for rung in comp.failed:
+        print(f"compare-fidelity: {rung} failed: {comp.metrics[rung].get('message')}",
+              file=sys.stderr)
+    return 1 if comp.failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,186 @@
+"""Run one manoeuvre on several rungs and write what `compare-fidelity` reports.
+
+Per rung: the manoeuvre's metrics, the cost (``wall_time_s``, ``real_time_factor``), the run's
+status; across rungs: each metric's deviation from the reference rung (the linkage model when
+it was run, else the most detailed rung that was).
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from fidelity.deck import Deck
+from fidelity.derive import derive
+from fidelity.results import Result
+from fidelity.simulate import DEFAULT_STEP, simulate
+from models import rungs as registered_rungs
+
+REFERENCE = "linkage"
+
+
+@dataclass
+class Comparison:
+    """Results of one manoeuvre on several rungs."""
+
+    deck: Deck
+    manoeuvre: object
+    results: dict = field(default_factory=dict)     # rung -> Result
+    metrics: dict = field(default_factory=dict)     # rung -> {metric: value}
+    reference: str | None = None
+
+    def deviations(self) -> dict:
+        """{rung: {metric: percent}} from the reference rung, for numeric handling metrics."""
+        if self.reference is None or self.reference not in self.metrics:
+            return {}
+        ref = self.metrics[self.reference]
+        out = {}
+        for rung, values in self.metrics.items():
+            if rung == self.reference:
+                continue
+            dev = {}
+            for key, value in values.items():
+                r = ref.get(key)
+                if key in COST_KEYS or not _is_number(value) or not _is_number(r) or r == 0:
+                    continue
+                dev[key] = 100.0 * (value - r) / abs(r)
+            out[rung] = dev
+        return out
+
+    @property
+    def failed(self) -> list[str]:
+        return [r for r, res in self.results.items() if not res.ok]
+
+
+COST_KEYS = ("wall_time_s", "real_time_factor", "dof")
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAULT_STEP,
+                   progress: Callable[[str], None] | None = None, road=None) -> Comparison:
+    """Simulate `manoeuvre` on each of `rungs`; a rung that fails leaves the others running."""
+    comp = Comparison(deck=deck, manoeuvre=manoeuvre)
+    derived = derive(deck)
+    for i, rung in enumerate(rungs, start=1):
+        if progress:
+            progress(f"[{i}/{len(rungs)}] {rung}: {manoeuvre.name}, {manoeuvre.end_time:g} s simulated ...")
+        t0 = time.perf_counter()
+        try:
+            result = simulate(deck, rung, manoeuvre, step=step, road=road)
+        except Exception as exc:   # a builder or solver fault must not lose the other rungs
+            result = Result({}, {"rung": rung, "status": "failed",
+                                 "message": f"{type(exc).__name__}: {exc}",
+                                 "wall_time_s": time.perf_counter() - t0, "real_time_factor": 0.0})
+        comp.results[rung] = result
+        values = {}
+        if result.channels and len(result.time) > 2:
+            try:
+                values = manoeuvre.metrics(result, deck, derived)
+            except Exception as exc:
+                result.meta.setdefault("message", f"metrics failed: {exc}")
+        values = {k: float(v) for k, v in values.items()}
+        values["wall_time_s"] = float(result.meta.get("wall_time_s", 0.0))
+        values["real_time_factor"] = float(result.meta.get("real_time_factor", 0.0))
+        if result.meta.get("dof") is not None:
+            values["dof"] = result.meta["dof"]
+        values["status"] = result.meta.get("status", "failed")
+        if result.meta.get("message"):
+            values["message"] = result.meta["message"]
+        comp.metrics[rung] = values
+        if progress:
+            status = ("done" if result.ok else f"FAILED: {result.meta.get('message')}")
+            progress(f"      {status} in {values['wall_time_s']:.2f} s "
+                     f"({values['real_time_factor']:.1f}x real time)")
+    ok = [r for r in rungs if comp.results[r].ok]
+    order = registered_rungs()
+    if REFERENCE in ok:
+        comp.reference = REFERENCE
+    elif ok:
+        comp.reference = max(ok, key=lambda r: order.index(r) if r in order else -1)
+    return comp
+
+
+def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
+    """CSV per rung, metrics.json, deviation.json, derived.json, comparison.png; each atomically."""
+    from fidelity.plots import comparison_plot
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for rung, result in comp.results.items():
+        if result.channels and len(result.time):
+            path = out_dir / f"{rung}.csv"
+            result.to_csv(path)
+            written.append(path)
+    written.append(_write_json(out_dir / "metrics.json", comp.metrics))
+    written.append(_write_json(out_dir / "deviation.json",
+                               {"reference": comp.reference, "percent": comp.deviations()}))
+    derived = derive(comp.deck).as_dict()
+    derived["deck_file"] = str(comp.deck.source)
+    derived["tyre_file"] = str(comp.deck.tyre_file)
+    derived["dof"] = {r: res.meta.get("dof") for r, res in comp.results.items()}
+    derived["rung_notes"] = {r: res.meta.get("notes", []) for r, res in comp.results.items()}
+    written.append(_write_json(out_dir / "derived.json", derived))
+    png = out_dir / "comparison.png"
+    if any(res.channels for res in comp.results.values()):
+        comparison_plot(comp, png)
+        written.append(png)
+    return written
+
+
+def _write_json(path: Path, data) -> Path:
+    tmp = path.with_suffix(path.suffix + ".part")
+    tmp.write_text(json.dumps(_clean(data), indent=2, sort_keys=False) + "\n")
+    tmp.replace(path)
+    return path
+
+
+def _clean(value):
+    """Plain JSON: numpy scalars to float, NaN and inf to null."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def format_table(comp: Comparison) -> str:
+    """The terminal table: metrics as rows, rungs as columns, deviations in brackets."""
+    rungs = list(comp.metrics)
+    keys = []
+    for values in comp.metrics.values():
+        for k, v in values.items():
+            if k not in keys and _is_number(v):
+                keys.append(k)
+    keys = [k for k in keys if k not in COST_KEYS] + [k for k in COST_KEYS if k in keys]
+    dev = comp.deviations()
+    width = max(12, *(len(r) + 10 for r in rungs))
+    name_w = max(len(k) for k in keys) if keys else 10
+    lines = [f"{comp.deck.name} / {comp.manoeuvre.name}"
+             + (f"   (deviation from {comp.reference} in brackets)" if comp.reference and len(rungs) > 1 else "")]
+    lines.append(" " * name_w + "".join(f"{r:>{width}}" for r in rungs))
+    for k in keys:
+        cells = []
+        for r in rungs:
+            v = comp.metrics[r].get(k)
+            if not _is_number(v):
+                cells.append(f"{'-':>{width}}")
+                continue
+            text = f"{v:.4g}"
+            if k in dev.get(r, {}):
+                text += f" ({dev[r][k]:+.1f}%)"
+            cells.append(f"{text:>{width}}")
+        lines.append(f"{k:<{name_w}}" + "".join(cells))
+    for r in rungs:
+        if comp.metrics[r].get("status") != "ok":
+            lines.append(f"{r}: FAILED - {comp.metrics[r].get('message', 'no message')}")
+    return "\n".join(lines)

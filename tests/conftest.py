@@ -1,0 +1,26 @@
+"""Shared fixtures: the shipped deck and cached runs (a run takes a quarter of a second)."""
+from functools import lru_cache
+
+import pytest
+
+from fidelity.deck import load_deck
+from fidelity.derive import derive
+from fidelity.simulate import simulate
+from manoeuvres.step_steer import StepSteer
+
+
+@pytest.fixture(scope="session")
+def deck():
+    return load_deck("sedan")
+
+
+@pytest.fixture(scope="session")
+def derived(deck):
+    return derive(deck)
+
+
+@lru_cache(maxsize=None)
+def steady_turn(rung: str, handwheel_deg: float, speed_kmh: float = 100.0, step: float = 0.005):
+    """A step steer held long enough to settle; the last second is the steady state."""
+    m = StepSteer(speed_kmh=speed_kmh, handwheel_deg=handwheel_deg, hold_s=5.0, end_s=5.65)
+    return m, simulate(load_deck("sedan"), rung, m, step=step)

@@ -1,0 +1,96 @@
+"""compare-fidelity as a user meets it: outputs a pandas user can load, one-line errors, exit codes."""
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fidelity.cli import main
+from fidelity.results import CHANNELS
+
+
+def run_cli(args, cwd):
+    return subprocess.run([sys.executable, "-m", "fidelity.cli", *args], cwd=cwd,
+                          capture_output=True, text=True)
+
+
+def test_default_run_writes_results(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code = main(["--fidelity", "roll_stiffness", "-p", "end_s=2.0", "-q"])
+    assert code == 0
+    out = tmp_path / "results" / "sedan" / "step_steer"
+    for name in ("roll_stiffness.csv", "metrics.json", "derived.json", "deviation.json",
+                 "comparison.png"):
+        assert (out / name).is_file(), name
+    assert not list(out.glob("*.part*"))
+    with (out / "roll_stiffness.csv").open() as fh:
+        header = next(csv.reader(fh))
+    assert header == list(CHANNELS)
+    data = np.loadtxt(out / "roll_stiffness.csv", delimiter=",", skiprows=1)
+    assert data.shape[1] == len(CHANNELS) and data.shape[0] > 300
+    metrics = json.loads((out / "metrics.json").read_text())
+    m = metrics["roll_stiffness"]
+    assert m["status"] == "ok" and m["real_time_factor"] > 0 and m["wall_time_s"] > 0
+    assert m["dof"] == 12
+    derived = json.loads((out / "derived.json").read_text())
+    assert derived["dynamic_index"] == pytest.approx(0.92, abs=0.01)
+    assert "roll_stiffness" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["nosuchdeck"], "nosuchdeck: no such deck file"),
+    (["--fidelity", "bogus"], "--fidelity 'bogus': expected one of"),
+    (["-p", "speed_kmh=fast"], "--param speed_kmh: expected a number"),
+    (["-p", "sped_kmh=80"], "unknown parameter 'sped_kmh'"),
+    (["--deck-param", "body.mass=-5"], "body.mass: expected a number > 0"),
+    (["--step", "0.5"], "--step 0.5: expected"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
+    proc = run_cli(args, tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_bad_deck_file(tmp_path):
+    deck = tmp_path / "car.yaml"
+    deck.write_text("deck_version: 1\nname: car\nbody: {mass: 100}\n")
+    proc = run_cli([str(deck)], tmp_path)
+    assert proc.returncode == 2
+    assert str(deck) in proc.stderr and "missing" in proc.stderr
+
+
+def test_help(tmp_path):
+    proc = run_cli(["--help"], tmp_path)
+    assert proc.returncode == 0 and "--manoeuvre" in proc.stdout and "tyre" in proc.stdout
+
+
+def test_tyre_rig(tmp_path):
+    code = main(["tyre", "--out", str(tmp_path)])
+    assert code == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert "tyre_sedan_205_55R16.png" in names
+    lateral = np.loadtxt(tmp_path / "tyre_sedan_205_55R16_lateral.csv", delimiter=",", skiprows=1)
+    assert lateral.shape[1] == 1 + 9
+
+
+def test_tyre_rig_bad_file(tmp_path):
+    bad = tmp_path / "bad.tir"
+    bad.write_text("[MODEL]\nPROPERTY_FILE_FORMAT = 'PAC2002'\n")
+    proc = run_cli(["tyre", str(bad)], tmp_path)
+    assert proc.returncode == 2 and "PROPERTY_FILE_FORMAT" in proc.stderr
+
+
+def test_failed_run_reports_and_exits_1(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code = main(["--fidelity", "roll_stiffness", "--deck-param", "body.cg=[-1.112, 0.0, 2.5]",
+                 "-p", "handwheel_deg=120", "-p", "end_s=4", "-q"])
+    captured = capsys.readouterr()
+    assert code == 1
+    assert "roll_stiffness failed: t = " in captured.err
+    metrics = json.loads((tmp_path / "results/sedan/step_steer/metrics.json").read_text())
+    assert metrics["roll_stiffness"]["status"] == "failed"
