@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from fidelity.deck import Deck
-from fidelity.kinematics import DoubleWishbone, roll_centre_height
+from fidelity.kinematics import DoubleWishbone, roll_centre_height, steer_per_rack
 
 G = 9.81
 
@@ -76,6 +76,7 @@ class Derived:
     understeer_gradient: float
     front: AxleDerived
     rear: AxleDerived
+    linkage_steering_ratio: float   # hand wheel / road wheel of the linkage (rack gain, arms)
 
     def axle(self, name: str) -> AxleDerived:
         return self.front if name == "front" else self.rear
@@ -106,6 +107,7 @@ class Derived:
             "sprung_mass_kg": self.sprung_mass, "sprung_cg_m": self.sprung_cg.tolist(),
             "static_loads_N": self.static_loads,
             "understeer_gradient_deg_per_g": math.degrees(self.understeer_gradient) * G,
+            "linkage_steering_ratio": self.linkage_steering_ratio,
             "front": axle(self.front), "rear": axle(self.rear),
         }
 
@@ -140,9 +142,13 @@ def derive(deck: Deck) -> Derived:
     front = _axle(deck, "front", 0.5 * (loads["fl"] + loads["fr"]))
     rear = _axle(deck, "rear", 0.5 * (loads["rl"] + loads["rr"]))
     K = total / L * (b / front.cornering_stiffness - a / rear.cornering_stiffness)
+    linkage = DoubleWishbone(deck.front.hardpoints, deck.front.static_camber_deg,
+                             deck.front.static_toe_deg)
+    ratio = 1.0 / abs(deck.rack_gain * steer_per_rack(linkage))
     return Derived(total_mass=total, cg=cg, a=a, b=b, izz=izz, dynamic_index=izz / (total * a * b),
                    sprung_mass=sprung_mass, sprung_cg=sprung_cg, sprung_inertia=sprung_inertia,
-                   static_loads=loads, understeer_gradient=K, front=front, rear=rear)
+                   static_loads=loads, understeer_gradient=K, front=front, rear=rear,
+                   linkage_steering_ratio=ratio)
 
 
 def _sprung(deck: Deck):

@@ -202,3 +202,18 @@ def roll_centre_height(contact_y: float, contact_z: float, ic) -> float:
     if not math.isfinite(ic_y):
         return contact_z
     return contact_z + (ic_z - contact_z) * (0.0 - contact_y) / (ic_y - contact_y)
+
+
+def travel_per_lower_angle(linkage: DoubleWishbone, delta: float = 1e-5) -> float:
+    """Wheel-centre vertical travel per lower-arm angle about lca_front -> lca_rear [m/rad]."""
+    up = linkage.wheel_state(linkage.pose(+delta))["wheel_centre"][2]
+    down = linkage.wheel_state(linkage.pose(-delta))["wheel_centre"][2]
+    return (up - down) / (2 * delta)
+
+
+def steer_per_rack(linkage: DoubleWishbone, delta: float = 1e-5) -> float:
+    """Road-wheel steer angle (> 0 left) per rack travel towards +y [rad/m], left wheel at design."""
+    def steer(rack):
+        s = linkage.wheel_state(linkage.pose(0.0, rack))["spin_axis"]
+        return math.atan2(-s[0], s[1])
+    return (steer(+delta) - steer(-delta)) / (2 * delta)

@@ -31,4 +31,7 @@ def rungs() -> list[str]:
 
 def _load():
     # Builders register themselves on import.
+    import models.linkage  # noqa: F401
+    import models.lumped_mass  # noqa: F401
     import models.roll_stiffness  # noqa: F401
+    import models.swing_arm  # noqa: F401

@@ -10,8 +10,9 @@ import numpy as np
 import exudyn as exu
 from exudyn.itemInterface import (LoadCoordinate, LoadTorqueVector, MarkerBodiesRelativeRotationCoordinate,
                                   MarkerBodyRigid, MarkerNodeCoordinate, Node1D, NodePointGround,
-                                  ObjectConnectorCoordinate, ObjectRotationalMass1D,
-                                  VObjectConnectorCoordinate)
+                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
+                                  ObjectRotationalMass1D, VObjectConnectorCoordinate,
+                                  VObjectConnectorCoordinateSpringDamper)
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
 from fidelity.deck import Deck
@@ -37,10 +38,35 @@ def rigid_body(mbs, name: str, mass: float, inertia, position, rigid_nodes: list
     return b
 
 
-def chassis(mbs, derived: Derived, rigid_nodes: list):
-    """The sprung body (with ballast), node at the sprung CG."""
-    return rigid_body(mbs, "chassis", derived.sprung_mass, derived.sprung_inertia,
-                      derived.sprung_cg, rigid_nodes)
+def chassis(mbs, derived: Derived, rigid_nodes: list, carried=()):
+    """The sprung body (with ballast), node at its CG.
+
+    Parameters
+    ----------
+    carried : sequence of (mass [kg], position [m])
+        Parts of the sprung mass that the rung models as bodies of their own (a steering
+        rack): taken out of the body so that the total mass and CG stay the deck's.
+
+    Returns
+    -------
+    bChassis : exudyn.ObjectIndex
+    cg : numpy.ndarray
+        Where the body's node is [m].
+    """
+    m = derived.sprung_mass
+    cg = np.asarray(derived.sprung_cg, dtype=float)
+    inertia = np.asarray(derived.sprung_inertia, dtype=float)
+    if carried:
+        m_rest = m - sum(mass for mass, _ in carried)
+        cg_rest = (m * cg - sum(mass * np.asarray(p) for mass, p in carried)) / m_rest
+        # Inertia of the rest about its own centre: remove the parts' point-mass terms.
+        def point(mass, r):
+            return mass * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+        inertia = inertia + point(m, cg - cg) - point(m_rest, cg_rest - cg)
+        for mass, p in carried:
+            inertia = inertia - point(mass, np.asarray(p) - cg)
+        m, cg = m_rest, cg_rest
+    return rigid_body(mbs, "chassis", m, inertia, cg, rigid_nodes), cg
 
 
 def wheel_position(deck: Deck, name: str) -> np.ndarray:
@@ -165,3 +191,54 @@ def brake_capacity(deck: Deck) -> dict:
     front = 0.5 * deck.brake_torque_per_pedal * deck.brake_front_fraction
     rear = 0.5 * deck.brake_torque_per_pedal * (1.0 - deck.brake_front_fraction)
     return {"fl": front, "fr": front, "rl": rear, "rr": rear}
+
+
+def ground_coordinate(mbs):
+    """A coordinate marker on ground (for coordinate springs and constraints to ground)."""
+    return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+
+
+def preloaded_spring(mbs, marker, stiffness: float, damping: float, preload: float):
+    """Spring-damper on one coordinate (`marker`, bump-positive) to ground.
+
+    Parameters
+    ----------
+    stiffness, damping : float
+        Per unit of the coordinate ([N/m], [N s/m] or [N m/rad], [N m s/rad]).
+    preload : float
+        Generalised force at the coordinate's zero (design) pushing towards rebound [N or N m]:
+        what holds the body up.
+    """
+    # The connector applies -k (q - offset) - d q_t to q: offset = -preload / k.
+    return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[ground_coordinate(mbs), marker], stiffness=stiffness, damping=damping,
+        offset=-preload / stiffness, visualization=VObjectConnectorCoordinateSpringDamper(show=False)))
+
+
+def coordinate_coupling(mbs, marker0, marker1, stiffness: float):
+    """Spring on the difference of two coordinates (an anti-roll bar between left and right)."""
+    return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[marker0, marker1], stiffness=stiffness, damping=0.0,
+        visualization=VObjectConnectorCoordinateSpringDamper(show=False)))
+
+
+def steered_knuckle(mbs, hand: HandWheel, carrier, centre, mass: float, inertia, ratio: float,
+                    rigid_nodes: list, name: str):
+    """A knuckle turning on `carrier` about the vertical through the wheel centre, coupled to the hand wheel."""
+    bKnuckle = rigid_body(mbs, f"knuckle_{name}", mass, inertia, centre, rigid_nodes)
+    mbs.CreateRevoluteJoint(name=f"steer_{name}", itemNumbers=[carrier, bKnuckle],
+                            position=list(map(float, centre)), axis=[0.0, 0.0, 1.0], show=False)
+    steer_coupler(mbs, hand, carrier, bKnuckle, ratio)
+    return bKnuckle
+
+
+def finish(mbs, rung: str, deck: Deck, derived: Derived, bChassis, wheels: dict, tyres: dict,
+           hand: HandWheel, rigid_nodes: list, notes: list, **extra):
+    """The driveline and the `Vehicle` handle, common to every builder."""
+    from fidelity.vehicle import Vehicle
+
+    driveline = Driveline(mbs, deck, bChassis, wheels)
+    return Vehicle(rung=rung, deck=deck, derived=derived, bChassis=bChassis, wheels=wheels,
+                   tyres=tyres, steering=hand, driveline=driveline,
+                   brake_capacity=brake_capacity(deck), rigid_nodes=rigid_nodes, notes=notes,
+                   **extra)

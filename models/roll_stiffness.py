@@ -15,8 +15,8 @@ from fidelity.deck import Deck
 from fidelity.derive import derive
 from fidelity.vehicle import Vehicle
 from models import register
-from models.parts import (Driveline, HandWheel, brake_capacity, chassis, rigid_body,
-                          steer_coupler, wheel_and_tyre, wheel_position)
+from models.parts import (Driveline, HandWheel, chassis, finish, rigid_body, steered_knuckle,
+                          wheel_and_tyre, wheel_position)
 
 # Share of an axle's unsprung mass given to the axle part when knuckles carry the wheels.
 BEAM_SHARE = 0.1
@@ -43,11 +43,11 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
     """
     d = derive(deck)
     rigid_nodes = []
-    bChassis = chassis(mbs, d, rigid_nodes)
+    bChassis, cg = chassis(mbs, d, rigid_nodes)
     hand = HandWheel(mbs, deck)
     rc_front = np.array([0.0, 0.0, d.front.roll_centre_height])
     rc_rear = np.array([-deck.wheelbase, 0.0, d.rear.roll_centre_height])
-    roll_axis = (rc_front - rc_rear) / np.linalg.norm(rc_front - rc_rear)
+    roll_axis = ((rc_front - rc_rear) / np.linalg.norm(rc_front - rc_rear)).tolist()
     wheels, tyres = {}, {}
     for axle_name, rc in (("front", rc_front), ("rear", rc_rear)):
         axle = deck.axle(axle_name)
@@ -67,9 +67,9 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             i_beam = 2 * i_u + 2 * m_u * np.array([half ** 2, 0.0, half ** 2])
         bAxle = rigid_body(mbs, f"axle_{axle_name}", m_beam, i_beam, mid, rigid_nodes)
         mbs.CreateRevoluteJoint(name=f"roll_{axle_name}", itemNumbers=[bChassis, bAxle],
-                                position=rc.tolist(), axis=roll_axis.tolist(), show=False)
+                                position=rc.tolist(), axis=roll_axis, show=False)
         mbs.CreateTorsionalSpringDamper(name=f"roll_spring_{axle_name}", itemNumbers=[bChassis, bAxle],
-                                        position=rc.tolist(), axis=roll_axis.tolist(),
+                                        position=rc.tolist(), axis=roll_axis,
                                         stiffness=ad.roll_stiffness, damping=ad.roll_damping,
                                         show=False)
         for side in ("l", "r"):
@@ -77,19 +77,14 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             centre = centres[side]
             if steered:
                 m_k = 0.5 * (2 * m_u - m_beam)
-                bKnuckle = rigid_body(mbs, f"knuckle_{name}", m_k, i_u * m_k / m_u, centre, rigid_nodes)
-                mbs.CreateRevoluteJoint(name=f"steer_{name}", itemNumbers=[bAxle, bKnuckle],
-                                        position=centre.tolist(), axis=[0.0, 0.0, 1.0], show=False)
-                steer_coupler(mbs, hand, bAxle, bKnuckle, deck.steering_ratio)
-                carrier, carrier_pos = bKnuckle, centre
+                carrier = steered_knuckle(mbs, hand, bAxle, centre, m_k, i_u * m_k / m_u,
+                                          deck.steering_ratio, rigid_nodes, name)
+                carrier_pos = centre
             else:
                 carrier, carrier_pos = bAxle, mid
             wheels[name], tyres[name] = wheel_and_tyre(
                 mbs, deck, name, carrier, carrier_pos, road=road, transient=transient_tyres,
                 extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
-    driveline = Driveline(mbs, deck, bChassis, wheels)
-    return Vehicle(rung="roll_stiffness", deck=deck, derived=d, bChassis=bChassis, wheels=wheels,
-                   tyres=tyres, steering=hand, driveline=driveline,
-                   brake_capacity=brake_capacity(deck), rigid_nodes=rigid_nodes,
-                   notes=["no heave or pitch travel of the suspension (tyres only)",
-                          "no camber change with roll; parallel steer on vertical axes"])
+    return finish(mbs, "roll_stiffness", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
+                  ["no heave or pitch travel of the suspension (tyres only)",
+                   "no camber change with roll; parallel steer on vertical axes"])

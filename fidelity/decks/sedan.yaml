@@ -8,8 +8,9 @@
 #    generic/sedan double-wishbone JSON subsystems (arm pivots ~0.35-0.45 m from the centre
 #    line, ball joints just inside the wheel, coil-over on the lower arm), re-dimensioned
 #    for a 1.56 m track and a 205/55 R16 tyre;
-#  - ride frequencies 1.25 Hz front / 1.4 Hz rear, 25-30 % critical damping, roll
-#    gradient near 5 deg/g, 60 % front roll stiffness: common chassis targets for this class.
+#  - roll centres about 50 mm front / 80 mm rear, ride frequencies 1.25 Hz front / 1.4 Hz
+#    rear, 25-30 % critical damping, roll gradient near 5 deg/g, 60 % front roll stiffness:
+#    common chassis targets for this class.
 # The yaw inertia is set so that the dynamic index Izz / (m a b) is 0.92, the value the
 # lecture's Prodrive study preferred.
 #
@@ -33,13 +34,13 @@ body:                       # sprung mass, without ballast
 suspension:
   front:
     hardpoints:
-      lca_front:    [ 0.200, 0.360, 0.155]
-      lca_rear:     [-0.220, 0.360, 0.165]
+      lca_front:    [ 0.200, 0.360, 0.148]
+      lca_rear:     [-0.220, 0.360, 0.158]
       lca_outer:    [ 0.000, 0.730, 0.140]
       uca_front:    [ 0.100, 0.460, 0.490]
       uca_rear:     [-0.140, 0.460, 0.490]
       uca_outer:    [-0.010, 0.680, 0.500]
-      tierod_inner: [-0.130, 0.360, 0.195]   # on the arms' instant-centre line: bump steer ~0
+      tierod_inner: [-0.130, 0.360, 0.189]   # on the arms' instant-centre line: bump steer ~0
       tierod_outer: [-0.130, 0.715, 0.180]
       spring_lower: [ 0.000, 0.620, 0.160]
       spring_upper: [ 0.000, 0.560, 0.600]
@@ -51,13 +52,13 @@ suspension:
     alignment: {camber_deg: -0.5, toe_deg: 0.0}
   rear:
     hardpoints:
-      lca_front:    [-2.500, 0.350, 0.170]
-      lca_rear:     [-2.900, 0.350, 0.160]
+      lca_front:    [-2.500, 0.350, 0.159]
+      lca_rear:     [-2.900, 0.350, 0.149]
       lca_outer:    [-2.700, 0.730, 0.130]
       uca_front:    [-2.580, 0.450, 0.460]
       uca_rear:     [-2.820, 0.450, 0.460]
       uca_outer:    [-2.700, 0.680, 0.470]
-      tierod_inner: [-2.850, 0.360, 0.197]   # toe link, placed for ~0 bump steer
+      tierod_inner: [-2.850, 0.360, 0.188]   # toe link, placed for ~0 bump steer
       tierod_outer: [-2.850, 0.720, 0.170]
       spring_lower: [-2.700, 0.630, 0.150]
       spring_upper: [-2.700, 0.580, 0.580]
@@ -70,7 +71,7 @@ suspension:
 
 steering:
   ratio: 16.0               # hand-wheel / road-wheel angle
-  rack_gain: 0.0081         # m of rack per rad of hand wheel (51 mm per turn)
+  rack_gain: 0.0080         # m of rack per rad of hand wheel (50 mm per turn): ratio 16 on the linkage
   column_inertia: 0.05      # kg m^2
 
 driveline:

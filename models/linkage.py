@@ -1,0 +1,126 @@
+"""Linkage rung: double wishbones front and rear from the deck's hardpoints.
+
+Per corner: lower and upper arms on revolute joints to the body (axes through their two
+pivots), the upright on ball joints to both arms, a tie rod (a distance constraint) from the
+upright to the steering rack at the front or to the body at the rear, a coil-over between
+lower arm and body (free length such that the design position is the static one unless the
+deck gives it), an anti-roll bar as a torsion spring on the difference of the left and right
+lower-arm angles. The rack slides across the body on a prismatic joint, coupled to the hand
+wheel by the deck's rack gain (the lecture's column -> rack coupler); the hand wheel is held at
+zero during the static equilibrium, so the tie rods set the static toe. Roll centres, camber
+and bump steer emerge from the geometry.
+"""
+from __future__ import annotations
+
+import numpy as np
+from exudyn.itemInterface import (MarkerBodiesRelativeRotationCoordinate,
+                                  MarkerBodiesRelativeTranslationCoordinate,
+                                  ObjectConnectorCoordinate, VObjectConnectorCoordinate)
+
+from fidelity.deck import Deck
+from fidelity.derive import derive
+from fidelity.kinematics import DoubleWishbone, steer_per_rack, travel_per_lower_angle
+from fidelity.vehicle import Vehicle
+from models import register
+from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+                          rigid_body, wheel_and_tyre, wheel_position)
+
+# How a corner's unsprung mass is shared between upright (with wheel), lower and upper arm.
+UPRIGHT_SHARE, LOWER_SHARE, UPPER_SHARE = 0.80, 0.12, 0.08
+RACK_MASS = 4.0     # [kg]
+
+
+def mirrored(hardpoints: dict, side: float) -> dict:
+    """Hardpoints of the left side (side = 1) or its mirror image (side = -1)."""
+    return {k: np.array([p[0], side * p[1], p[2]]) for k, p in hardpoints.items()}
+
+
+def _arm(mbs, name, mass, pivot_a, pivot_b, outer, rigid_nodes):
+    """An arm as a slender body from the middle of its pivots to its ball joint."""
+    inner = 0.5 * (pivot_a + pivot_b)
+    length = float(np.linalg.norm(outer - inner))
+    width = float(np.linalg.norm(pivot_b - pivot_a))
+    i = mass * (length ** 2 + width ** 2) / 12.0
+    centre = 0.5 * (inner + outer)
+    return rigid_body(mbs, name, mass, [i, i, i], centre, rigid_nodes), centre
+
+
+@register("linkage")
+def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
+    """Add the full linkage model of `deck` to `mbs` (same signature as every builder)."""
+    d = derive(deck)
+    rigid_nodes = []
+    tri = deck.front.hardpoints["tierod_inner"]
+    rack_centre = np.array([tri[0], 0.0, tri[2]])
+    bChassis, cg = chassis(mbs, d, rigid_nodes, carried=[(RACK_MASS, rack_centre)])
+    hand = HandWheel(mbs, deck)
+    left_front = DoubleWishbone(deck.front.hardpoints, deck.front.static_camber_deg,
+                                deck.front.static_toe_deg)
+    # Rack on a prismatic joint across the body, driven from the hand wheel. Positive hand
+    # wheel steers left: the rack moves the way that turns the left wheel to the left.
+    bRack = rigid_body(mbs, "rack", RACK_MASS, [0.5, 0.01, 0.5], rack_centre, rigid_nodes)
+    mbs.CreatePrismaticJoint(name="rack_slide", itemNumbers=[bChassis, bRack],
+                             position=rack_centre.tolist(), axis=[0.0, 1.0, 0.0], show=False)
+    mRack = mbs.AddMarker(MarkerBodiesRelativeTranslationCoordinate(
+        bodyNumbers=[bChassis, bRack], localPosition0=(rack_centre - cg).tolist(),
+        localPosition1=[0.0, 0.0, 0.0], axis0=[0.0, 1.0, 0.0]))
+    direction = float(np.sign(steer_per_rack(left_front)))
+    mbs.AddObject(ObjectConnectorCoordinate(   # q_rack = direction * gain * q_hand
+        markerNumbers=[mRack, hand.mHand], factor1=direction * deck.rack_gain,
+        visualization=VObjectConnectorCoordinate(show=False)))
+
+    wheels, tyres = {}, {}
+    for axle_name in ("front", "rear"):
+        axle = deck.axle(axle_name)
+        ad = d.axle(axle_name)
+        m_u = axle.unsprung_mass
+        i_u = np.array(axle.unsprung_inertia)
+        lower_rotation = {}
+        for side, sign in (("l", 1.0), ("r", -1.0)):
+            name = axle_name[0] + side
+            hp = mirrored(axle.hardpoints, sign)
+            centre = wheel_position(deck, name)
+            bLower, lower_ref = _arm(mbs, f"lower_arm_{name}", LOWER_SHARE * m_u, hp["lca_front"],
+                          hp["lca_rear"], hp["lca_outer"], rigid_nodes)
+            bUpper, _ = _arm(mbs, f"upper_arm_{name}", UPPER_SHARE * m_u, hp["uca_front"],
+                          hp["uca_rear"], hp["uca_outer"], rigid_nodes)
+            bUpright = rigid_body(mbs, f"upright_{name}", UPRIGHT_SHARE * m_u, UPRIGHT_SHARE * i_u,
+                                  centre, rigid_nodes)
+            lower_axis = hp["lca_rear"] - hp["lca_front"]
+            upper_axis = hp["uca_rear"] - hp["uca_front"]
+            mbs.CreateRevoluteJoint(name=f"lower_pivot_{name}", itemNumbers=[bChassis, bLower],
+                                    position=hp["lca_front"].tolist(), axis=lower_axis.tolist(),
+                                    show=False)
+            mbs.CreateRevoluteJoint(name=f"upper_pivot_{name}", itemNumbers=[bChassis, bUpper],
+                                    position=hp["uca_front"].tolist(), axis=upper_axis.tolist(),
+                                    show=False)
+            mbs.CreateSphericalJoint(name=f"lower_ball_{name}", itemNumbers=[bLower, bUpright],
+                                     position=hp["lca_outer"].tolist(), show=False)
+            mbs.CreateSphericalJoint(name=f"upper_ball_{name}", itemNumbers=[bUpper, bUpright],
+                                     position=hp["uca_outer"].tolist(), show=False)
+            inner_body, inner_ref = (bRack, rack_centre) if axle_name == "front" else (bChassis, cg)
+            mbs.CreateDistanceConstraint(name=f"tie_rod_{name}", itemNumbers=[bUpright, inner_body],
+                                         localPosition0=(hp["tierod_outer"] - centre).tolist(),
+                                         localPosition1=(hp["tierod_inner"] - inner_ref).tolist(),
+                                         show=False)
+            spring_length = float(np.linalg.norm(hp["spring_upper"] - hp["spring_lower"]))
+            free_length = axle.spring_free_length or (spring_length + ad.spring_force_static / axle.spring_rate)
+            mbs.CreateSpringDamper(name=f"coil_over_{name}", itemNumbers=[bChassis, bLower],
+                                   localPosition0=(hp["spring_upper"] - cg).tolist(),
+                                   localPosition1=(hp["spring_lower"] - lower_ref).tolist(),
+                                   referenceLength=free_length, stiffness=axle.spring_rate,
+                                   damping=axle.damper.slope(), show=False)
+            # Bump-positive lower-arm angle, for the anti-roll bar.
+            side_linkage = DoubleWishbone(hp)
+            rate = travel_per_lower_angle(side_linkage)
+            lower_rotation[side] = (mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
+                bodyNumbers=[bChassis, bLower],
+                axis0=(np.sign(rate) * lower_axis / np.linalg.norm(lower_axis)).tolist())), abs(rate))
+            wheels[name], tyres[name] = wheel_and_tyre(
+                mbs, deck, name, bUpright, centre, road=road, transient=transient_tyres,
+                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+        if axle.anti_roll_bar_rate > 0.0:
+            (mL, rate_l), (mR, rate_r) = lower_rotation["l"], lower_rotation["r"]
+            coordinate_coupling(mbs, mL, mR, axle.anti_roll_bar_rate * rate_l * rate_r)
+    return finish(mbs, "linkage", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
+                  ["ideal joints (no bushing compliance)"])

@@ -1,0 +1,64 @@
+"""Lumped-mass rung: each corner's unsprung mass slides vertically on the body.
+
+Each corner is one body (the corner's unsprung mass at the wheel centre) on a joint to the body
+that leaves only vertical travel, and at the front also the turn about the vertical steer axis
+(a cylindrical joint), coupled to the hand wheel. Spring-damper at the derived wheel rate and
+wheel damping, preloaded so that the design position is the static one; the anti-roll bar is
+a spring on the difference of left and right travel. The contact points move straight up and
+down, so the roll centre is on the ground and there is no camber change.
+"""
+from __future__ import annotations
+
+import numpy as np
+from exudyn.itemInterface import MarkerBodiesRelativeTranslationCoordinate
+
+from fidelity.deck import Deck
+from fidelity.derive import G, derive
+from fidelity.vehicle import Vehicle
+from models import register
+from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+                          preloaded_spring, rigid_body, steer_coupler, wheel_and_tyre,
+                          wheel_position)
+
+# Free: vertical travel (and the steer turn at the front); all else held.
+SLIDER = [1, 1, 0, 1, 1, 1]
+STEERED_SLIDER = [1, 1, 0, 1, 1, 0]
+
+
+@register("lumped_mass")
+def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
+    """Add the lumped-mass model of `deck` to `mbs` (same signature as every builder)."""
+    d = derive(deck)
+    rigid_nodes = []
+    bChassis, cg = chassis(mbs, d, rigid_nodes)
+    hand = HandWheel(mbs, deck)
+    wheels, tyres = {}, {}
+    for axle_name in ("front", "rear"):
+        axle = deck.axle(axle_name)
+        ad = d.axle(axle_name)
+        travel = {}
+        for side in ("l", "r"):
+            name = axle_name[0] + side
+            centre = wheel_position(deck, name)
+            bCorner = rigid_body(mbs, f"corner_{name}", axle.unsprung_mass, axle.unsprung_inertia,
+                                 centre, rigid_nodes)
+            steered = axle_name == "front"
+            mbs.CreateGenericJoint(name=f"slider_{name}", itemNumbers=[bChassis, bCorner],
+                                   position=centre.tolist(),
+                                   constrainedAxes=STEERED_SLIDER if steered else SLIDER, show=False)
+            if steered:
+                steer_coupler(mbs, hand, bChassis, bCorner, deck.steering_ratio)
+            travel[side] = mbs.AddMarker(MarkerBodiesRelativeTranslationCoordinate(
+                bodyNumbers=[bChassis, bCorner], localPosition0=(centre - cg).tolist(),
+                localPosition1=[0.0, 0.0, 0.0], axis0=[0.0, 0.0, 1.0]))
+            # The spring holds the corner's share of the sprung weight at the design position.
+            preload = d.static_loads[name] - axle.unsprung_mass * G
+            preloaded_spring(mbs, travel[side], ad.wheel_rate, ad.damping_at_wheel, preload)
+            wheels[name], tyres[name] = wheel_and_tyre(
+                mbs, deck, name, bCorner, centre, road=road, transient=transient_tyres,
+                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+        if axle.anti_roll_bar_rate > 0.0:
+            coordinate_coupling(mbs, travel["l"], travel["r"], axle.anti_roll_bar_rate)
+    return finish(mbs, "lumped_mass", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
+                  ["roll centres on the ground (vertical wheel travel)",
+                   "no camber change or bump steer; parallel steer on vertical axes"])

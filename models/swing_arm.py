@@ -1,0 +1,76 @@
+"""Swing-arm rung: each corner swings about the front-view instant centre of the linkage.
+
+Each corner is an arm on a revolute joint to the body whose axis runs fore-aft through the
+instant centre derived from the double-wishbone hardpoints; so at the design position the
+contact point moves, and the wheel cambers, as on the linkage, and the roll centre is the
+linkage's. A torsional spring-damper at the joint gives the derived wheel rate and damping at
+the wheel centre (K = k_w r^2, r the arm's lateral reach), preloaded for the design ride
+height; the anti-roll bar couples left and right arm rotations. Front wheels turn on knuckles
+on the arms about vertical axes through the wheel centres.
+"""
+from __future__ import annotations
+
+import numpy as np
+from exudyn.itemInterface import MarkerBodiesRelativeRotationCoordinate
+
+from fidelity.deck import Deck
+from fidelity.derive import G, derive
+from fidelity.vehicle import Vehicle
+from models import register
+from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+                          preloaded_spring, rigid_body, steered_knuckle, wheel_and_tyre,
+                          wheel_position)
+
+# Share of the corner's unsprung mass in the arm when a knuckle carries the wheel.
+ARM_SHARE = 0.1
+
+
+@register("swing_arm")
+def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
+    """Add the swing-arm model of `deck` to `mbs` (same signature as every builder)."""
+    d = derive(deck)
+    rigid_nodes = []
+    bChassis, cg = chassis(mbs, d, rigid_nodes)
+    hand = HandWheel(mbs, deck)
+    wheels, tyres = {}, {}
+    for axle_name in ("front", "rear"):
+        axle = deck.axle(axle_name)
+        ad = d.axle(axle_name)
+        ic_y, ic_z = ad.instant_centre
+        rotation = {}
+        for side, sign in (("l", 1.0), ("r", -1.0)):
+            name = axle_name[0] + side
+            centre = wheel_position(deck, name)
+            pivot = np.array([centre[0], sign * ic_y, ic_z])
+            reach = abs(centre[1] - pivot[1])       # lateral arm of the wheel centre
+            steered = axle_name == "front"
+            m_u = axle.unsprung_mass
+            i_u = np.array(axle.unsprung_inertia)
+            m_arm = ARM_SHARE * m_u if steered else m_u
+            # The arm's mass sits at the wheel centre (a light arm with a heavy hub).
+            bArm = rigid_body(mbs, f"arm_{name}", m_arm, i_u * m_arm / m_u, centre, rigid_nodes)
+            # Bump-positive axis: +x turns the left wheel up about an inboard centre, -x the right.
+            axis = [sign, 0.0, 0.0]
+            mbs.CreateRevoluteJoint(name=f"pivot_{name}", itemNumbers=[bChassis, bArm],
+                                    position=pivot.tolist(), axis=axis, show=False)
+            rotation[side] = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
+                bodyNumbers=[bChassis, bArm], axis0=axis))
+            # Tyre load at the contact point, less the corner's weight, about the pivot.
+            preload = (d.static_loads[name] - m_u * G) * reach
+            preloaded_spring(mbs, rotation[side], ad.wheel_rate * reach ** 2,
+                             ad.damping_at_wheel * reach ** 2, preload)
+            if steered:
+                m_k = m_u - m_arm
+                carrier = steered_knuckle(mbs, hand, bArm, centre, m_k, i_u * m_k / m_u,
+                                          deck.steering_ratio, rigid_nodes, name)
+            else:
+                carrier = bArm
+            wheels[name], tyres[name] = wheel_and_tyre(
+                mbs, deck, name, carrier, centre, road=road, transient=transient_tyres,
+                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+        if axle.anti_roll_bar_rate > 0.0:
+            reach = abs(deck.axle(axle_name).half_track - ic_y)
+            coordinate_coupling(mbs, rotation["l"], rotation["r"], axle.anti_roll_bar_rate * reach ** 2)
+    return finish(mbs, "swing_arm", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
+                  ["linkage geometry linearised at design: fixed instant centres, roll centre "
+                   "and camber gain", "no bump steer; parallel steer on vertical axes"])
