@@ -2,6 +2,7 @@
 
     compare-fidelity [DECK] [--manoeuvre NAME] [--param KEY=VALUE ...] [--fidelity LIST] [--out DIR]
     compare-fidelity tyre [FILE] [--out DIR]
+    compare-fidelity kc [DECK] [--fidelity LIST] [--out DIR]
 
 Bad input exits with status 2 and one line naming the file or option, the key and what was
 expected. A run that fails numerically is reported (when and why), the other rungs' results
@@ -13,7 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
-SUBCOMMANDS = ("tyre",)
+SUBCOMMANDS = ("tyre", "kc")
 
 
 def _parse_params(items: list[str]) -> dict:
@@ -39,7 +40,8 @@ def _compare_parser() -> argparse.ArgumentParser:
                     "manoeuvre on each and report the handling metrics, their deviation from "
                     "the linkage model, and the cost.",
         epilog="Other commands: 'compare-fidelity tyre [FILE]' plots a tyre property file's "
-               "characteristics (see 'compare-fidelity tyre --help').")
+               "characteristics; 'compare-fidelity kc [DECK]' runs the virtual kinematics and "
+               "compliance rig (see their --help).")
     p.add_argument("deck", nargs="?", default="sedan",
                    help="vehicle deck: a YAML file or the name of a shipped deck (default: sedan)")
     p.add_argument("--manoeuvre", "-m", default="step_steer", choices=sorted(CATALOGUE),
@@ -70,6 +72,60 @@ def _tyre_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _kc_parser() -> argparse.ArgumentParser:
+    from fidelity.kc import RIG_RUNGS
+
+    p = argparse.ArgumentParser(
+        prog="compare-fidelity kc",
+        description="Virtual kinematics and compliance rig: the body held, the wheel pads moved "
+                    "in parallel bump and in roll; writes K&C tables, the rig's figures against "
+                    "the analytic hardpoint kinematics, and plots.")
+    p.add_argument("deck", nargs="?", default="sedan",
+                   help="vehicle deck: a YAML file or a shipped deck's name (default: sedan)")
+    p.add_argument("--fidelity", "-f", default="linkage", metavar="LIST",
+                   help=f"comma-separated rungs or 'all' (of {', '.join(RIG_RUNGS)}; default linkage)")
+    p.add_argument("--out", "-o", type=Path, default=None,
+                   help="output folder (default: results/<deck>/kc/)")
+    return p
+
+
+def _kc(argv) -> int:
+    from fidelity.deck import DeckError, load_deck
+    from fidelity.kc import RIG_RUNGS, run_kc, write_kc
+
+    args = _kc_parser().parse_args(argv)
+    try:
+        deck = load_deck(args.deck)
+        chosen = list(RIG_RUNGS) if args.fidelity == "all" else [
+            f.strip() for f in args.fidelity.split(",") if f.strip()]
+        for f in chosen:
+            if f not in RIG_RUNGS:
+                raise ValueError(f"--fidelity {f!r}: expected one of {', '.join(RIG_RUNGS)} or 'all'")
+    except (DeckError, ValueError) as exc:
+        return _fail(str(exc))
+    results = {}
+    for rung in chosen:
+        print(f"K&C rig: {rung} ...", file=sys.stderr, flush=True)
+        results[rung] = run_kc(deck, rung)
+    out = args.out or Path("results") / deck.name / "kc"
+    written = write_kc(deck, results, out)
+    from fidelity.kc import analytic_summary
+    keys = ("wheel_rate_N_per_m", "motion_ratio", "roll_stiffness_Nm_per_rad",
+            "roll_centre_height_m", "camber_gain_deg_per_m", "bump_steer_deg_per_m",
+            "camber_to_ground_in_2deg_roll_deg")
+    for axle in ("front", "rear"):
+        analytic = analytic_summary(deck, axle)
+        title = f"{deck.name}, {axle} axle"
+        print(f"\n{title:<36}" + "".join(f"{r:>16}" for r in chosen) + f"{'analytic':>16}")
+        for k in keys:
+            values = [results[r][axle].summary.get(k, float("nan")) for r in chosen]
+            values.append(analytic.get(k, float("nan")))
+            # Round-off of exact zeros (no camber change on the lumped mass) prints as 0.
+            print(f"{k:<36}" + "".join(f"{(0.0 if abs(v) < 1e-9 else v):>16.4g}" for v in values))
+    print(f"\nwrote {len(written)} files to {out}/")
+    return 0
+
+
 def _fail(message: str) -> int:
     print(f"compare-fidelity: error: {message}", file=sys.stderr)
     return 2
@@ -79,6 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "tyre":
         return _tyre(argv[1:])
+    if argv and argv[0] == "kc":
+        return _kc(argv[1:])
     return _compare(argv)
 
 

@@ -124,6 +124,8 @@ def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
     derived["deck_file"] = str(comp.deck.source)
     derived["tyre_file"] = str(comp.deck.tyre_file)
     derived["dof"] = {r: res.meta.get("dof") for r, res in comp.results.items()}
+    derived["redundant_constraints"] = {r: res.meta.get("redundant_constraints")
+                                        for r, res in comp.results.items()}
     derived["rung_notes"] = {r: res.meta.get("notes", []) for r, res in comp.results.items()}
     written.append(_write_json(out_dir / "derived.json", derived))
     png = out_dir / "comparison.png"

@@ -159,7 +159,7 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     meta = {"rung": rung, "deck": deck.name, "manoeuvre": manoeuvre.name,
             "params": dict(manoeuvre.params), "step_s": step, "status": "ok", "message": ""}
     SC, mbs, vehicle = build(rung, deck, road=road, transient_tyres=transient_tyres)
-    meta["dof"] = degrees_of_freedom(mbs)
+    meta["dof"], meta["redundant_constraints"] = degrees_of_freedom(mbs)
     n_steps = int(round(manoeuvre.end_time / step))
     recorder = Recorder(n_steps + 1)
     try:
@@ -244,10 +244,10 @@ def solver_settings(end_time: float, step: float) -> exu.SimulationSettings:
     return ss
 
 
-def degrees_of_freedom(mbs) -> int | None:
-    """Degrees of freedom of the assembled system (coordinates less independent constraints)."""
+def degrees_of_freedom(mbs) -> tuple:
+    """Degrees of freedom of the assembled system and its number of redundant constraints."""
     try:
         info = exu.ComputeSystemDegreeOfFreedom(mbs, verbose=False)
-        return int(info["degreeOfFreedom"])
-    except Exception:
-        return None
+        return int(info["degreeOfFreedom"]), int(info["redundantConstraints"])
+    except Exception:   # the count is a report, never a reason to lose the run
+        return None, None

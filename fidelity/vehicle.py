@@ -47,6 +47,8 @@ class Vehicle:
         Nodes of all rigid bodies (given the initial forward speed).
     notes : list of str
         What this rung leaves out, for the report.
+    items : dict
+        Rung-specific items a rig may read (e.g. ``coil_overs`` by wheel name).
     """
 
     rung: str
@@ -60,6 +62,7 @@ class Vehicle:
     brake_capacity: dict
     rigid_nodes: list
     notes: list = field(default_factory=list)
+    items: dict = field(default_factory=dict)
     inputs: Inputs = field(default_factory=Inputs)
 
     def step(self, mbs, step: float):

@@ -69,7 +69,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
         markerNumbers=[mRack, hand.mHand], factor1=direction * deck.rack_gain,
         visualization=VObjectConnectorCoordinate(show=False)))
 
-    wheels, tyres = {}, {}
+    wheels, tyres, coil_overs = {}, {}, {}
     for axle_name in ("front", "rear"):
         axle = deck.axle(axle_name)
         ad = d.axle(axle_name)
@@ -105,11 +105,12 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                                          show=False)
             spring_length = float(np.linalg.norm(hp["spring_upper"] - hp["spring_lower"]))
             free_length = axle.spring_free_length or (spring_length + ad.spring_force_static / axle.spring_rate)
-            mbs.CreateSpringDamper(name=f"coil_over_{name}", itemNumbers=[bChassis, bLower],
-                                   localPosition0=(hp["spring_upper"] - cg).tolist(),
-                                   localPosition1=(hp["spring_lower"] - lower_ref).tolist(),
-                                   referenceLength=free_length, stiffness=axle.spring_rate,
-                                   damping=axle.damper.slope(), show=False)
+            coil_overs[name] = mbs.CreateSpringDamper(
+                name=f"coil_over_{name}", itemNumbers=[bChassis, bLower],
+                localPosition0=(hp["spring_upper"] - cg).tolist(),
+                localPosition1=(hp["spring_lower"] - lower_ref).tolist(),
+                referenceLength=free_length, stiffness=axle.spring_rate,
+                damping=axle.damper.slope(), show=False)
             # Bump-positive lower-arm angle, for the anti-roll bar.
             side_linkage = DoubleWishbone(hp)
             rate = travel_per_lower_angle(side_linkage)
@@ -123,4 +124,4 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             (mL, rate_l), (mR, rate_r) = lower_rotation["l"], lower_rotation["r"]
             coordinate_coupling(mbs, mL, mR, axle.anti_roll_bar_rate * rate_l * rate_r)
     return finish(mbs, "linkage", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["ideal joints (no bushing compliance)"])
+                  ["ideal joints (no bushing compliance)"], items={"coil_overs": coil_overs})
