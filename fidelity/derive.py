@@ -35,6 +35,7 @@ class AxleDerived:
     cornering_stiffness: float     # [N/rad] both tyres
     static_wheel_load: float       # [N] per wheel (mean of left and right)
     spring_force_static: float     # [N] spring compression force at design
+    wheel_preload: float           # [N] spring force at the wheel at design, per wheel
     spring_length_design: float    # [m]
     unsprung_mass: float           # [kg] per corner
 
@@ -99,6 +100,7 @@ class Derived:
                 "cornering_stiffness_N_per_rad": out["cornering_stiffness"],
                 "static_wheel_load_N": out["static_wheel_load"],
                 "spring_force_static_N": out["spring_force_static"],
+                "wheel_preload_N": out["wheel_preload"],
                 "unsprung_mass_kg": out["unsprung_mass"],
             }
         return {
@@ -189,11 +191,14 @@ def _axle(deck: Deck, name: str, static_load: float) -> AxleDerived:
     ca = over.get(f"cornering_stiffness_{name}", 2 * deck.tyre.cornering_stiffness(static_load))
     _, design = linkage.at_travel(0.0)
     spring_force = (static_load - axle.unsprung_mass * G) / mr
+    if axle.spring_free_length is not None:
+        # The deck's free length decides the preload; the car then settles off design height.
+        spring_force = axle.spring_rate * (axle.spring_free_length - design["spring_length"])
     return AxleDerived(track=t, motion_ratio=mr, wheel_rate=wheel_rate, damping_at_wheel=damping,
                        roll_stiffness=roll_stiffness, roll_damping=0.5 * damping * t ** 2,
                        roll_centre_height=rc, instant_centre=tuple(rates["instant_centre"]),
                        camber_gain=rates["camber_gain"], bump_steer=rates["bump_steer"],
                        cornering_stiffness=ca, static_wheel_load=static_load,
-                       spring_force_static=spring_force,
+                       spring_force_static=spring_force, wheel_preload=spring_force * mr,
                        spring_length_design=design["spring_length"],
                        unsprung_mass=axle.unsprung_mass)

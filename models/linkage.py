@@ -104,7 +104,8 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                                          localPosition1=(hp["tierod_inner"] - inner_ref).tolist(),
                                          show=False)
             spring_length = float(np.linalg.norm(hp["spring_upper"] - hp["spring_lower"]))
-            free_length = axle.spring_free_length or (spring_length + ad.spring_force_static / axle.spring_rate)
+            free_length = (axle.spring_free_length if axle.spring_free_length is not None
+                           else spring_length + ad.spring_force_static / axle.spring_rate)
             coil_overs[name] = mbs.CreateSpringDamper(
                 name=f"coil_over_{name}", itemNumbers=[bChassis, bLower],
                 localPosition0=(hp["spring_upper"] - cg).tolist(),

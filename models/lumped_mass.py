@@ -51,8 +51,10 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             travel[side] = mbs.AddMarker(MarkerBodiesRelativeTranslationCoordinate(
                 bodyNumbers=[bChassis, bCorner], localPosition0=(centre - cg).tolist(),
                 localPosition1=[0.0, 0.0, 0.0], axis0=[0.0, 0.0, 1.0]))
-            # The spring holds the corner's share of the sprung weight at the design position.
-            preload = d.static_loads[name] - axle.unsprung_mass * G
+            # The spring holds the corner's share of the sprung weight at the design position
+            # (or what the deck's free length gives).
+            preload = (d.static_loads[name] - axle.unsprung_mass * G
+                       if axle.spring_free_length is None else ad.wheel_preload)
             preloaded_spring(mbs, travel[side], ad.wheel_rate, ad.damping_at_wheel, preload)
             wheels[name], tyres[name] = wheel_and_tyre(
                 mbs, deck, name, bCorner, centre, road=road, transient=transient_tyres,

@@ -55,8 +55,10 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                                     position=pivot.tolist(), axis=axis, show=False)
             rotation[side] = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
                 bodyNumbers=[bChassis, bArm], axis0=axis))
-            # Tyre load at the contact point, less the corner's weight, about the pivot.
-            preload = (d.static_loads[name] - m_u * G) * reach
+            # Tyre load at the contact point, less the corner's weight, about the pivot (or what
+            # the deck's free length gives).
+            preload = (d.static_loads[name] - m_u * G if axle.spring_free_length is None
+                       else ad.wheel_preload) * reach
             preloaded_spring(mbs, rotation[side], ad.wheel_rate * reach ** 2,
                              ad.damping_at_wheel * reach ** 2, preload)
             if steered:

@@ -5,12 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import exudyn as exu
-from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric, SensorBody, VObjectJointGeneric
-from exudyn.rigidBodyUtilities import RigidBodyInertia
-
 from tyres import load_tyre
-from tyres.exudyn_element import FialaTyre, Wheel
+from tyres.quarter_car import run_quarter_car
 
 TYRE = load_tyre(Path(__file__).resolve().parents[1] / "tyres" / "data" / "sedan_205_55R16.tir")
 MASS = 400.0      # quarter car [kg]
@@ -18,44 +14,9 @@ SPIN = 1.0        # wheel spin inertia [kg m^2]
 
 
 def run_wheel(speed, brake=0.0, step=0.005, end=5.0, transient=False):
-    """A carrier free to move in x and z only, on one tyre; returns times, vx, tyre."""
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    fz = MASS * 9.81
-    z0 = TYRE.unloaded_radius - fz / TYRE.vertical_stiffness
-    oGround = mbs.CreateGround()
-    b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=MASS, inertiaTensor=np.diag([10.0] * 3)),
-                            referencePosition=[0, 0, z0], initialVelocity=[speed, 0, 0],
-                            gravity=[0, 0, -9.81])
-    mG = mbs.AddMarker(MarkerBodyRigid(bodyNumber=oGround, localPosition=[0, 0, z0]))
-    mB = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))
-    mbs.AddObject(ObjectJointGeneric(markerNumbers=[mG, mB], constrainedAxes=[0, 1, 0, 1, 1, 1],
-                                     visualization=VObjectJointGeneric(show=False)))
-    wheel = Wheel(mbs, b, [0, 0, 0], [0, 1, 0], SPIN, [0, 0, z0], "w")
-    wheel.set_spin_rate(mbs, speed / z0)
-    tyre = FialaTyre(mbs, wheel, TYRE, transient=transient)
-
-    def pre_step(mbs, t):
-        wheel.begin_step()
-        tyre.update(mbs, step)
-        wheel.add_friction_torque(brake, step)
-        wheel.apply(mbs)
-        return True
-
-    mbs.SetPreStepUserFunction(pre_step)
-    sV = mbs.AddSensor(SensorBody(bodyNumber=b, outputVariableType=exu.OutputVariableType.Velocity,
-                                  storeInternal=True))
-    mbs.Assemble()
-    pre_step(mbs, 0.0)    # loads at t = 0 for the initial accelerations
-    ss = exu.SimulationSettings()
-    ss.timeIntegration.endTime = end
-    ss.timeIntegration.numberOfSteps = int(round(end / step))
-    ss.timeIntegration.verboseMode = 0
-    ss.solution.file.write = False
-    ss.timeIntegration.newton.useModifiedNewton = True
-    mbs.SolveDynamic(ss)
-    data = mbs.GetSensorStoredData(sV)
-    return data[:, 0], data[:, 1], data[:, 3], tyre, z0
+    run = run_quarter_car(TYRE, speed, brake=brake, step=step, end=end, mass=MASS,
+                          spin_inertia=SPIN, transient=transient)
+    return run.time, run.vx, run.vz, run.tyre, run.centre_height
 
 
 @pytest.mark.parametrize("speed", [3.0, 20.0, 40.0])

@@ -111,3 +111,21 @@ def test_swing_arm_camber_in_roll_matches_linkage(rig, axle):
     assert sa == pytest.approx(lk, rel=0.10)
     # And both compensate part of the body's roll, unlike a wheel fixed to the body (-2 deg).
     assert -2.0 < lk < -1.0
+
+
+def test_spring_free_length_from_the_deck_lifts_every_rung_alike(deck, derived):
+    """Springs 10 mm longer than the design preload needs lift the nose; the travel rungs
+    agree on how much (the roll-stiffness rung has no suspension travel)."""
+    from dataclasses import replace
+
+    design = derived.front.spring_length_design + derived.front.spring_force_static / deck.front.spring_rate
+    longer = replace(deck, front=replace(deck.front, spring_free_length=design + 0.010))
+    pitch = {}
+    for rung in ("lumped_mass", "swing_arm", "linkage"):
+        r = simulate(longer, rung, StepSteer(handwheel_deg=0.0, end_s=0.2, hold_s=0.01))
+        pitch[rung] = r["pitch"][0]
+    # The loads stay (nearly) the same, so the spring settles at its old compression: 10 mm
+    # longer, i.e. 10 mm / MR more wheel-to-body travel at the front, nose up (pitch < 0).
+    lift = 0.010 / derived.front.motion_ratio
+    for rung, value in pitch.items():
+        assert -value * deck.wheelbase == pytest.approx(lift, rel=0.05), rung

@@ -58,6 +58,10 @@ class Wheel:
         Polar moment of inertia of wheel and tyre about the spin axis [kg m^2].
     design_centre : sequence of 3 float
         Global wheel centre in the reference configuration [m].
+    implicit : bool
+        Treat the spin's linearised torque implicitly (default). False applies all torques
+        explicitly, lagging one step, as a plain pre-step tyre does: kept to measure the
+        difference (benchmarks/bench_tyre_element.py), unstable at low speed.
     name : str
         Label used in item names and messages.
 
@@ -71,7 +75,7 @@ class Wheel:
     """
 
     def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
-                 design_centre, name: str = ""):
+                 design_centre, name: str = "", implicit: bool = True):
         if spin_inertia <= 0.0:
             raise ValueError(f"wheel {name}: spin inertia must be positive, got {spin_inertia}")
         self.name = name
@@ -80,6 +84,7 @@ class Wheel:
         self.local_axis = [float(v) for v in local_axis]
         self.spin_inertia = float(spin_inertia)
         self.design_centre = tuple(float(v) for v in design_centre)
+        self.implicit = implicit
         self.nSpin = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
                                         initialVelocities=[0.0], name=f"spin_{name}"))
         mbs.AddObject(ObjectRotationalMass1D(inertia=self.spin_inertia, nodeNumber=self.nSpin,
@@ -139,7 +144,7 @@ class Wheel:
         # corrected so that the torque over the step is T - c_a (omega_end - omega - drift),
         # exact in steady acceleration for any c_a, stable for c_a > c / 2. Keeping c_a fixed
         # keeps the solver's Jacobian valid (modified Newton then needs 1-2 iterations).
-        c = self.spin_damping
+        c = self.spin_damping if self.implicit else 0.0
         c0 = self._applied_damping
         if c > 1.25 * c0 or c < 0.5 * c0:
             mbs.SetObjectParameter(self.oSpinDamper, "damping", c)
@@ -211,6 +216,9 @@ class FialaTyre:
         Road under the tyre (height and friction by position).
     transient : bool
         Use first-order slip states with the relaxation lengths instead of steady-state slip.
+    implicit : bool
+        Treat the radial load's linearisation implicitly (default); False applies it
+        explicitly, lagging one step (for comparison only).
 
     Notes
     -----
@@ -219,7 +227,7 @@ class FialaTyre:
     """
 
     def __init__(self, mbs, wheel: Wheel, params: FialaParameters, road: Road | None = None,
-                 transient: bool = False):
+                 transient: bool = False, implicit: bool = True):
         self.wheel = wheel
         self.params = params
         self.road = road if road is not None else FlatRoad()
@@ -231,6 +239,7 @@ class FialaTyre:
         self.loaded_radius = params.unloaded_radius
         # Radial load is stiff on light unsprung masses: its linearisation goes into the solver
         # as a spring-damper to ground (see module notes), re-set every step.
+        self.implicit = implicit
         self.oRadial = self._add_radial_spring(mbs)
         self._vx_last = None
         self._radial = (0.0, 0.0)
@@ -266,7 +275,7 @@ class FialaTyre:
             return
         fz = normal_load(state, p.vertical_stiffness, p.vertical_damping)
         height = centre[2] - self._road_z
-        if fz > 0.0:
+        if fz > 0.0 and self.implicit:
             # d(Fz)/dz = -kz / cos, d(Fz)/d(vz) = -cz / cos (cos of the radius from vertical).
             inv_cos = state.loaded_radius / height
             self._set_radial(mbs, p.vertical_stiffness * inv_cos, p.vertical_damping * inv_cos)
