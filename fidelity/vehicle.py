@@ -49,6 +49,8 @@ class Vehicle:
         What this rung leaves out, for the report.
     items : dict
         Rung-specific items a rig may read (e.g. ``coil_overs`` by wheel name).
+    step_parts : list
+        Parts with an ``apply(mbs)`` to call every step (e.g. damper tables).
     """
 
     rung: str
@@ -63,12 +65,15 @@ class Vehicle:
     rigid_nodes: list
     notes: list = field(default_factory=list)
     items: dict = field(default_factory=dict)
+    step_parts: list = field(default_factory=list)
     inputs: Inputs = field(default_factory=Inputs)
 
     def step(self, mbs, step: float):
         """Apply the current inputs and evaluate the tyres for one step of `step` seconds."""
         inputs = self.inputs
         self.steering.set(mbs, inputs.handwheel)
+        for part in self.step_parts:
+            part.apply(mbs)
         for name in WHEELS:
             self.wheels[name].begin_step()
         for name in WHEELS:

@@ -22,7 +22,7 @@ from fidelity.derive import derive
 from fidelity.kinematics import DoubleWishbone, steer_per_rack, travel_per_lower_angle
 from fidelity.vehicle import Vehicle
 from models import register
-from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
                           rigid_body, wheel_and_tyre, wheel_position)
 
 # How a corner's unsprung mass is shared between upright (with wheel), lower and upper arm.
@@ -70,6 +70,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
         visualization=VObjectConnectorCoordinate(show=False)))
 
     wheels, tyres, coil_overs = {}, {}, {}
+    dampers = DamperTables()
     for axle_name in ("front", "rear"):
         axle = deck.axle(axle_name)
         ad = d.axle(axle_name)
@@ -118,6 +119,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             lower_rotation[side] = (mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
                 bodyNumbers=[bChassis, bLower],
                 axis0=(np.sign(rate) * lower_axis / np.linalg.norm(lower_axis)).tolist())), abs(rate))
+            dampers.add(mbs, lower_rotation[side][0], axle.damper, [-ad.motion_ratio * abs(rate)])
             wheels[name], tyres[name] = wheel_and_tyre(
                 mbs, deck, name, bUpright, centre, road=road, transient=transient_tyres,
                 extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
@@ -125,4 +127,5 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             (mL, rate_l), (mR, rate_r) = lower_rotation["l"], lower_rotation["r"]
             coordinate_coupling(mbs, mL, mR, axle.anti_roll_bar_rate * rate_l * rate_r)
     return finish(mbs, "linkage", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["ideal joints (no bushing compliance)"], items={"coil_overs": coil_overs})
+                  ["ideal joints (no bushing compliance)"], dampers=dampers,
+                  items={"coil_overs": coil_overs})

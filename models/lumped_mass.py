@@ -16,7 +16,7 @@ from fidelity.deck import Deck
 from fidelity.derive import G, derive
 from fidelity.vehicle import Vehicle
 from models import register
-from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
                           preloaded_spring, rigid_body, steer_coupler, wheel_and_tyre,
                           wheel_position)
 
@@ -33,6 +33,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
     bChassis, cg = chassis(mbs, d, rigid_nodes)
     hand = HandWheel(mbs, deck)
     wheels, tyres = {}, {}
+    dampers = DamperTables()
     for axle_name in ("front", "rear"):
         axle = deck.axle(axle_name)
         ad = d.axle(axle_name)
@@ -56,6 +57,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             preload = (d.static_loads[name] - axle.unsprung_mass * G
                        if axle.spring_free_length is None else ad.wheel_preload)
             preloaded_spring(mbs, travel[side], ad.wheel_rate, ad.damping_at_wheel, preload)
+            dampers.add(mbs, travel[side], axle.damper, [-ad.motion_ratio])
             wheels[name], tyres[name] = wheel_and_tyre(
                 mbs, deck, name, bCorner, centre, road=road, transient=transient_tyres,
                 extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
@@ -63,4 +65,5 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             coordinate_coupling(mbs, travel["l"], travel["r"], axle.anti_roll_bar_rate)
     return finish(mbs, "lumped_mass", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
                   ["roll centres on the ground (vertical wheel travel)",
-                   "no camber change or bump steer; parallel steer on vertical axes"])
+                   "no camber change or bump steer; parallel steer on vertical axes"],
+                  dampers=dampers)

@@ -233,12 +233,52 @@ def steered_knuckle(mbs, hand: HandWheel, carrier, centre, mass: float, inertia,
 
 
 def finish(mbs, rung: str, deck: Deck, derived: Derived, bChassis, wheels: dict, tyres: dict,
-           hand: HandWheel, rigid_nodes: list, notes: list, **extra):
+           hand: HandWheel, rigid_nodes: list, notes: list, dampers=None, **extra):
     """The driveline and the `Vehicle` handle, common to every builder."""
     from fidelity.vehicle import Vehicle
 
     driveline = Driveline(mbs, deck, bChassis, wheels)
+    step_parts = [dampers] if dampers is not None and dampers.items else []
     return Vehicle(rung=rung, deck=deck, derived=derived, bChassis=bChassis, wheels=wheels,
                    tyres=tyres, steering=hand, driveline=driveline,
                    brake_capacity=brake_capacity(deck), rigid_nodes=rigid_nodes, notes=notes,
-                   **extra)
+                   step_parts=step_parts, **extra)
+
+
+class DamperTables:
+    """Dampers given as velocity-force tables, beyond the linear damping the springs carry.
+
+    Every rung's spring-dampers damp with the table's slope through +-0.1 m/s (in the solver,
+    implicitly); what the table adds to that line is applied here each step, as a generalised
+    force on the coordinate the dampers act through. Decks with linear dampers add nothing.
+    """
+
+    def __init__(self):
+        self.items = []
+
+    def add(self, mbs, marker, damper, ratios):
+        """Dampers acting through one bump-positive coordinate.
+
+        Parameters
+        ----------
+        marker : exudyn.MarkerIndex
+            Coordinate marker (relative translation or rotation).
+        damper : fidelity.deck.Damper
+        ratios : sequence of float
+            Each damper's extension velocity per unit rate of the coordinate.
+        """
+        if damper.table is None:
+            return
+        load = mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=0.0))
+        self.items.append((marker, load, damper, tuple(float(r) for r in ratios), damper.slope()))
+
+    def apply(self, mbs):
+        out = exu.OutputVariableType.Coordinates_t
+        for marker, load, damper, ratios, slope in self.items:
+            rate = float(mbs.GetMarkerOutput(marker, out)[0])
+            generalised = 0.0
+            for r in ratios:
+                v = r * rate
+                # Virtual power: (table force - linear force) along the damper x its velocity.
+                generalised += (damper.force(v) + slope * v) * r
+            mbs.SetLoadParameter(load, "load", generalised)

@@ -10,12 +10,13 @@ ratio.
 from __future__ import annotations
 
 import numpy as np
+from exudyn.itemInterface import MarkerBodiesRelativeRotationCoordinate
 
 from fidelity.deck import Deck
 from fidelity.derive import derive
 from fidelity.vehicle import Vehicle
 from models import register
-from models.parts import (Driveline, HandWheel, chassis, finish, rigid_body, steered_knuckle,
+from models.parts import (DamperTables, Driveline, HandWheel, chassis, finish, rigid_body, steered_knuckle,
                           wheel_and_tyre, wheel_position)
 
 # Share of an axle's unsprung mass given to the axle part when knuckles carry the wheels.
@@ -49,6 +50,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
     rc_rear = np.array([-deck.wheelbase, 0.0, d.rear.roll_centre_height])
     roll_axis = ((rc_front - rc_rear) / np.linalg.norm(rc_front - rc_rear)).tolist()
     wheels, tyres = {}, {}
+    dampers = DamperTables()
     for axle_name, rc in (("front", rc_front), ("rear", rc_rear)):
         axle = deck.axle(axle_name)
         ad = d.axle(axle_name)
@@ -72,6 +74,10 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                                         position=rc.tolist(), axis=roll_axis,
                                         stiffness=ad.roll_stiffness, damping=ad.roll_damping,
                                         show=False)
+        # Axle turning +x against the body: left wheel in bump, right in rebound.
+        mRoll = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(bodyNumbers=[bChassis, bAxle],
+                                                                     axis0=roll_axis))
+        dampers.add(mbs, mRoll, axle.damper, [-ad.motion_ratio * half, ad.motion_ratio * half])
         for side in ("l", "r"):
             name = tag + side
             centre = centres[side]
@@ -87,4 +93,5 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                 extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
     return finish(mbs, "roll_stiffness", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
                   ["no heave or pitch travel of the suspension (tyres only)",
-                   "no camber change with roll; parallel steer on vertical axes"])
+                   "no camber change with roll; parallel steer on vertical axes"],
+                  dampers=dampers)

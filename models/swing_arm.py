@@ -17,7 +17,7 @@ from fidelity.deck import Deck
 from fidelity.derive import G, derive
 from fidelity.vehicle import Vehicle
 from models import register
-from models.parts import (Driveline, HandWheel, chassis, coordinate_coupling, finish,
+from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
                           preloaded_spring, rigid_body, steered_knuckle, wheel_and_tyre,
                           wheel_position)
 
@@ -33,6 +33,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
     bChassis, cg = chassis(mbs, d, rigid_nodes)
     hand = HandWheel(mbs, deck)
     wheels, tyres = {}, {}
+    dampers = DamperTables()
     for axle_name in ("front", "rear"):
         axle = deck.axle(axle_name)
         ad = d.axle(axle_name)
@@ -61,6 +62,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                        else ad.wheel_preload) * reach
             preloaded_spring(mbs, rotation[side], ad.wheel_rate * reach ** 2,
                              ad.damping_at_wheel * reach ** 2, preload)
+            dampers.add(mbs, rotation[side], axle.damper, [-ad.motion_ratio * reach])
             if steered:
                 m_k = m_u - m_arm
                 carrier = steered_knuckle(mbs, hand, bArm, centre, m_k, i_u * m_k / m_u,
@@ -75,4 +77,5 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             coordinate_coupling(mbs, rotation["l"], rotation["r"], axle.anti_roll_bar_rate * reach ** 2)
     return finish(mbs, "swing_arm", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
                   ["linkage geometry linearised at design: fixed instant centres, roll centre "
-                   "and camber gain", "no bump steer; parallel steer on vertical axes"])
+                   "and camber gain", "no bump steer; parallel steer on vertical axes"],
+                  dampers=dampers)
