@@ -6,7 +6,6 @@ it was run, else the most detailed rung that was).
 """
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -15,6 +14,7 @@ from typing import Callable
 
 from fidelity.deck import Deck
 from fidelity.derive import derive
+from fidelity.io import write_json
 from fidelity.results import Result
 from fidelity.simulate import DEFAULT_STEP, simulate
 from models import rungs as registered_rungs
@@ -117,8 +117,8 @@ def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
             path = out_dir / f"{rung}.csv"
             result.to_csv(path)
             written.append(path)
-    written.append(_write_json(out_dir / "metrics.json", comp.metrics))
-    written.append(_write_json(out_dir / "deviation.json",
+    written.append(write_json(out_dir / "metrics.json", comp.metrics))
+    written.append(write_json(out_dir / "deviation.json",
                                {"reference": comp.reference, "percent": comp.deviations()}))
     derived = derive(comp.deck).as_dict()
     derived["deck_file"] = str(comp.deck.source)
@@ -127,32 +127,12 @@ def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
     derived["redundant_constraints"] = {r: res.meta.get("redundant_constraints")
                                         for r, res in comp.results.items()}
     derived["rung_notes"] = {r: res.meta.get("notes", []) for r, res in comp.results.items()}
-    written.append(_write_json(out_dir / "derived.json", derived))
+    written.append(write_json(out_dir / "derived.json", derived))
     png = out_dir / "comparison.png"
     if any(res.channels for res in comp.results.values()):
         comparison_plot(comp, png)
         written.append(png)
     return written
-
-
-def _write_json(path: Path, data) -> Path:
-    tmp = path.with_suffix(path.suffix + ".part")
-    tmp.write_text(json.dumps(_clean(data), indent=2, sort_keys=False) + "\n")
-    tmp.replace(path)
-    return path
-
-
-def _clean(value):
-    """Plain JSON: numpy scalars to float, NaN and inf to null."""
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def format_table(comp: Comparison) -> str:

@@ -186,9 +186,9 @@ def write_kc(deck: Deck, results: dict, out_dir) -> list:
     results : dict
         {rung: {axle: AxleKC}} from `run_kc`.
     """
-    import csv
-    import json
     from pathlib import Path
+
+    from fidelity.io import write_columns, write_json
 
     import matplotlib
     matplotlib.use("Agg")
@@ -206,21 +206,8 @@ def write_kc(deck: Deck, results: dict, out_dir) -> list:
                 for k, v in kc.summary.items()
                 if k in summary["analytic"][axle] and summary["analytic"][axle][k] != 0}}
             for test, table in (("bump", kc.bump), ("roll", kc.roll)):
-                path = out_dir / f"kc_{rung}_{axle}_{test}.csv"
-                names = list(table)
-                tmp = path.with_suffix(".csv.part")
-                with tmp.open("w", newline="") as fh:
-                    writer = csv.writer(fh)
-                    writer.writerow(names)
-                    for row in np.column_stack([table[n] for n in names]):
-                        writer.writerow([f"{v:.9g}" for v in row])
-                tmp.replace(path)
-                written.append(path)
-    path = out_dir / "kc_summary.json"
-    tmp = path.with_suffix(".json.part")
-    tmp.write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    tmp.replace(path)
-    written.append(path)
+                written.append(write_columns(out_dir / f"kc_{rung}_{axle}_{test}.csv", table))
+    written.append(write_json(out_dir / "kc_summary.json", summary))
 
     fig, axes = plt.subplots(2, 4, figsize=(17, 8), constrained_layout=True)
     for row, axle in enumerate(("front", "rear")):

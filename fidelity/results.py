@@ -1,12 +1,12 @@
 """The one result type every simulation returns: time, named channels (SI), metadata."""
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from fidelity.io import write_columns
 from fidelity.vehicle import WHEELS
 
 CHANNELS = (["time", "x", "y", "yaw", "vx", "vy", "yaw_rate", "ax", "ay", "roll", "pitch",
@@ -44,15 +44,7 @@ class Result:
 
     def to_csv(self, path: Path) -> None:
         """Write all channels as columns (header: channel names), atomically."""
-        path = Path(path)
-        data = np.column_stack([self.channels[c] for c in CHANNELS])
-        tmp = path.with_suffix(path.suffix + ".part")
-        with tmp.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(CHANNELS)
-            for row in data:
-                writer.writerow([f"{v:.9g}" for v in row])
-        tmp.replace(path)
+        write_columns(path, {c: self.channels[c] for c in CHANNELS})
 
 
 class Recorder:

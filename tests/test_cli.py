@@ -94,3 +94,20 @@ def test_failed_run_reports_and_exits_1(tmp_path, capsys, monkeypatch):
     assert "roll_stiffness failed: t = " in captured.err
     metrics = json.loads((tmp_path / "results/sedan/step_steer/metrics.json").read_text())
     assert metrics["roll_stiffness"]["status"] == "failed"
+
+
+def test_kc_rig_command(tmp_path, capsys):
+    code = main(["kc", "--out", str(tmp_path)])
+    assert code == 0
+    summary = json.loads((tmp_path / "kc_summary.json").read_text())
+    assert summary["linkage"]["front"]["rig"]["motion_ratio"] == pytest.approx(
+        summary["analytic"]["front"]["motion_ratio"], rel=0.02)
+    assert (tmp_path / "kc.png").is_file()
+    bump = np.loadtxt(tmp_path / "kc_linkage_front_bump.csv", delimiter=",", skiprows=1)
+    assert bump.shape[0] == 21
+    assert "roll_centre_height_m" in capsys.readouterr().out
+
+
+def test_kc_rig_refuses_a_rung_without_wheel_travel(tmp_path):
+    proc = run_cli(["kc", "-f", "roll_stiffness"], tmp_path)
+    assert proc.returncode == 2 and "expected one of lumped_mass, swing_arm, linkage" in proc.stderr

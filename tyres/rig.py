@@ -1,16 +1,17 @@
 """Tyre test rig: the steady-state Fiala characteristics of one property file, as plots and CSV.
 
-Three sheets, as a tyre engineer reads them: Fy against slip angle and Fx against slip ratio
+A reporting tool (it writes files through `fidelity.io`); the tyre model itself imports nothing
+of the project. Three sheets, as a tyre engineer reads them: Fy against slip angle and Fx against slip ratio
 at several loads and road friction levels, and Fy against Fz at fixed slip angles (the
 lecture's load-sensitivity curve, whose curvature is why weight transfer costs grip).
 """
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 
+from fidelity.io import write_columns
 from tyres.fiala import FialaParameters, critical_slips, fiala_forces
 
 
@@ -107,24 +108,13 @@ def run_rig(tyre: FialaParameters, name: str, out_dir: Path) -> list[Path]:
         columns = {slip_name: slip}
         for (fz, mu), values in data[key].items():
             columns[f"{key}_N_fz{fz:.0f}_mu{mu:g}"] = values
-        _write_columns(path, columns)
+        write_columns(path, columns, digits=10)
         written.append(path)
     load = out_dir / f"tyre_{name}_load_sensitivity.csv"
     columns = {"fz_N": data["fz_sweep"]}
     for alpha_deg, fy in data["fy_vs_fz"].items():
         columns[f"abs_fy_N_alpha{alpha_deg:g}deg"] = fy
-    _write_columns(load, columns)
+    write_columns(load, columns, digits=10)
     written.append(load)
     return written
 
-
-def _write_columns(path: Path, columns: dict) -> None:
-    names = list(columns)
-    rows = np.column_stack([columns[n] for n in names])
-    tmp = path.with_suffix(path.suffix + ".part")
-    with tmp.open("w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(names)
-        for row in rows:
-            writer.writerow([f"{v:.10g}" for v in row])
-    tmp.replace(path)
