@@ -52,6 +52,8 @@ def _compare_parser() -> argparse.ArgumentParser:
                    help=f"comma-separated rungs or 'all' (available: {', '.join(rungs())})")
     p.add_argument("--deck-param", action="append", metavar="KEY.PATH=VALUE", default=[],
                    help="override a deck value before validation (e.g. body.mass=1600)")
+    p.add_argument("--transient-tyres", action="store_true",
+                   help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
                    help="integration time step (default: 0.005)")
     p.add_argument("--out", "-o", type=Path, default=None,
@@ -196,7 +198,8 @@ def _compare(argv) -> int:
 
     out = args.out or Path("results") / deck.name / manoeuvre.name
     progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
-    comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=progress)
+    comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=progress,
+                          transient_tyres=args.transient_tyres)
     written = write_outputs(comp, out)
     print(format_table(comp))
     print(f"\nwrote {len(written)} files to {out}/")

@@ -63,7 +63,8 @@ def _is_number(v) -> bool:
 
 
 def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAULT_STEP,
-                   progress: Callable[[str], None] | None = None, road=None) -> Comparison:
+                   progress: Callable[[str], None] | None = None, road=None,
+                   transient_tyres: bool = False) -> Comparison:
     """Simulate `manoeuvre` on each of `rungs`; a rung that fails leaves the others running."""
     comp = Comparison(deck=deck, manoeuvre=manoeuvre)
     derived = derive(deck)
@@ -72,7 +73,8 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
             progress(f"[{i}/{len(rungs)}] {rung}: {manoeuvre.name}, {manoeuvre.end_time:g} s simulated ...")
         t0 = time.perf_counter()
         try:
-            result = simulate(deck, rung, manoeuvre, step=step, road=road)
+            result = simulate(deck, rung, manoeuvre, step=step, road=road,
+                              transient_tyres=transient_tyres)
         except Exception as exc:   # a builder or solver fault must not lose the other rungs
             result = Result({}, {"rung": rung, "status": "failed",
                                  "message": f"{type(exc).__name__}: {exc}",

@@ -134,3 +134,27 @@ def test_rollover_is_reported_with_time_and_reason():
     assert not r.ok
     assert "t = " in r.meta["message"] and "roll" in r.meta["message"]
     assert len(r.time) > 10 and np.all(np.isfinite(r["yaw_rate"]))
+
+
+def test_transient_tyres_delay_the_response_not_the_steady_state(deck, derived):
+    m = StepSteer(handwheel_deg=20.0, hold_s=4.0, end_s=4.7)
+    steady_tyres = simulate(deck, RUNG, m)
+    relaxed = simulate(deck, RUNG, m, transient_tyres=True)
+    assert relaxed.ok
+    a = m.metrics(steady_tyres, deck, derived)
+    b = m.metrics(relaxed, deck, derived)
+    assert b["yaw_rate_ss_deg_s"] == pytest.approx(a["yaw_rate_ss_deg_s"], rel=5e-3)
+
+    def crossing(r, frac):
+        fy = r["fy_fl"] + r["fy_fr"]
+        target = frac * np.mean(fy[r.time > 3.7])
+        i = int(np.argmax(fy >= target))
+        return float(np.interp(target, fy[i - 1:i + 1], r.time[i - 1:i + 1]))
+
+    # The front force lags the steer ramp like a first-order filter of time constant
+    # tau = Ly / V (16 ms here); 25 ms into the ramp the lag is tau (1 - exp(-t / tau)).
+    tau = deck.tyre.relaxation_length_y / (100 / 3.6)
+    lag = crossing(relaxed, 0.3) - crossing(steady_tyres, 0.3)
+    assert 0.4 * tau < lag < 1.2 * tau
+    # Lagging tyres take yaw damping away: the yaw rate overshoots more.
+    assert b["overshoot_pct"] > a["overshoot_pct"] + 1.0

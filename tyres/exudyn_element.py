@@ -31,6 +31,7 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVec
 from tyres.contact import (LOW_SPEED, FlatRoad, Road, contact_kinematics, normal_load,
                            rolling_resistance_moment, wheel_wrench)
 from tyres.fiala import FialaParameters, fiala_point
+from tyres.transient import relax
 
 _OUT = exu.OutputVariableType
 
@@ -292,8 +293,11 @@ class FialaTyre:
         dvx = state.vx - self._vx_last if self._vx_last is not None else 0.0
         self._vx_last = state.vx
         if self.transient:
-            kappa, dkappa_domega = self._relax_kappa(state, speed, step)
-            alpha = self._relax_alpha(state, speed, step)
+            p_x, p_y = p.relaxation_length_x, p.relaxation_length_y
+            self.kappa_state, gain = relax(self.kappa_state, spin * r - state.vx, speed, p_x, step)
+            kappa, dkappa_domega = self.kappa_state, r * gain
+            tan_alpha, _ = relax(math.tan(self.alpha_state), state.vy, speed, p_y, step)
+            alpha = self.alpha_state = math.atan(tan_alpha)
         else:
             kappa, alpha = state.kappa, state.alpha
             dkappa_domega = r / max(speed, LOW_SPEED)
@@ -320,29 +324,6 @@ class FialaTyre:
         self.fx, self.fy, self.fz, self.mz = fx, fy, fz, mz
         self.kappa, self.alpha = kappa, alpha
         self.loaded_radius = r
-
-    def _relax_kappa(self, state, speed, step):
-        """Advance the slip-ratio state exactly over the step with frozen coefficients.
-
-        d kappa'/dt = -(Vsx + |vx| kappa') / Lx, Vsx = vx - omega r.
-        """
-        lx = self.params.relaxation_length_x
-        x = speed * step / lx
-        decay = math.exp(-x)
-        gain = step / lx if x < 1e-9 else -math.expm1(-x) / speed
-        vsx = state.vx - state.spin_rate * state.loaded_radius
-        self.kappa_state = self.kappa_state * decay - vsx * gain
-        return self.kappa_state, state.loaded_radius * gain
-
-    def _relax_alpha(self, state, speed, step):
-        """d alpha'/dt = (vy - |vx| tan alpha') / Ly, advanced like kappa (on tan alpha')."""
-        ly = self.params.relaxation_length_y
-        x = speed * step / ly
-        decay = math.exp(-x)
-        gain = step / ly if x < 1e-9 else -math.expm1(-x) / speed
-        tan_a = math.tan(self.alpha_state) * decay + state.vy * gain
-        self.alpha_state = math.atan(tan_a)
-        return self.alpha_state
 
     def static_support(self, mbs, active: bool):
         """Make the radial spring stand in for the whole tyre in a static solve, or hand it back.
