@@ -52,6 +52,8 @@ def _compare_parser() -> argparse.ArgumentParser:
                    help=f"comma-separated rungs or 'all' (available: {', '.join(rungs())})")
     p.add_argument("--deck-param", action="append", metavar="KEY.PATH=VALUE", default=[],
                    help="override a deck value before validation (e.g. body.mass=1600)")
+    p.add_argument("--road-mu", type=float, default=1.0, metavar="MU",
+                   help="road friction scale on the tyres' UMIN/UMAX (default 1: dry)")
     p.add_argument("--transient-tyres", action="store_true",
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
@@ -190,6 +192,8 @@ def _compare(argv) -> int:
                 raise ValueError(f"--fidelity {f!r}: expected one of {', '.join(available)} or 'all'")
         if not chosen:
             raise ValueError("--fidelity: expected at least one rung")
+        if not 0.0 < args.road_mu <= 2.0:
+            raise ValueError(f"--road-mu {args.road_mu}: expected 0 < mu <= 2")
         step = DEFAULT_STEP if args.step is None else args.step
         if not 0.0 < step <= 0.02:
             raise ValueError(f"--step {step}: expected 0 < step <= 0.02 s")
@@ -198,8 +202,9 @@ def _compare(argv) -> int:
 
     out = args.out or Path("results") / deck.name / manoeuvre.name
     progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
+    from tyres.contact import FlatRoad
     comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=progress,
-                          transient_tyres=args.transient_tyres)
+                          road=FlatRoad(mu_scale=args.road_mu), transient_tyres=args.transient_tyres)
     written = write_outputs(comp, out)
     print(format_table(comp))
     print(f"\nwrote {len(written)} files to {out}/")

@@ -46,6 +46,7 @@ def test_default_run_writes_results(tmp_path, capsys, monkeypatch):
     (["-p", "sped_kmh=80"], "unknown parameter 'sped_kmh'"),
     (["--deck-param", "body.mass=-5"], "body.mass: expected a number > 0"),
     (["--step", "0.5"], "--step 0.5: expected"),
+    (["--road-mu", "0"], "--road-mu 0.0: expected 0 < mu <= 2"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     proc = run_cli(args, tmp_path)

@@ -129,3 +129,15 @@ def test_spring_free_length_from_the_deck_lifts_every_rung_alike(deck, derived):
     lift = 0.010 / derived.front.motion_ratio
     for rung, value in pitch.items():
         assert -value * deck.wheelbase == pytest.approx(lift, rel=0.05), rung
+
+
+@pytest.mark.parametrize("rung", RUNGS)
+def test_low_friction_road_caps_lateral_acceleration(rung, deck):
+    from tyres.contact import FlatRoad
+    mu = 0.3
+    r = simulate(deck, rung, StepSteer(speed_kmh=60.0, handwheel_deg=90.0, hold_s=3.0, end_s=3.5),
+                 road=FlatRoad(mu_scale=mu))
+    # Every tyre force is below U Fz <= mu UMAX Fz: the car cannot corner harder than that.
+    ay_max = np.max(np.abs(r["ay"]))
+    assert ay_max <= mu * deck.tyre.umax * G * 1.02
+    assert ay_max >= 0.7 * mu * deck.tyre.umin * G      # and it does use the grip
