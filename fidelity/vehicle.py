@@ -8,7 +8,6 @@ from dataclasses import dataclass, field
 
 from fidelity.deck import Deck
 from fidelity.derive import Derived
-from tyres.exudyn_element import FialaTyre, Wheel
 
 WHEELS = ("fl", "fr", "rl", "rr")
 

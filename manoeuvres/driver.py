@@ -1,7 +1,6 @@
 """Driver parts shared by the manoeuvres: the speed controller and input shapes."""
 from __future__ import annotations
 
-import math
 
 
 class SpeedController:
@@ -61,4 +60,4 @@ def kmh(speed_kmh: float) -> float:
     return speed_kmh / 3.6
 
 
-__all__ = ["SpeedController", "ramp_step", "kmh", "math"]
+

@@ -82,7 +82,21 @@ class StepSteer:
         return drive
 
     def metrics(self, result, deck=None, derived=None) -> dict:
-        """ISO 7401 step-response metrics and the steady state of the hold."""
+        """ISO 7401 step-response metrics and the steady state of the hold.
+
+        Parameters
+        ----------
+        result : fidelity.results.Result
+        deck : fidelity.deck.Deck, optional
+            Needed for the understeer gradient (steering ratio, wheelbase).
+        derived : fidelity.derive.Derived, optional
+            Unused here; every manoeuvre's metrics take the same arguments.
+
+        Returns
+        -------
+        dict
+            Metric name (with unit) -> value.
+        """
         t = result.time
         r = result["yaw_rate"]
         hw = result["handwheel"]
@@ -102,7 +116,9 @@ class StepSteer:
             "sideslip_ss_deg": math.degrees(float(np.mean(result["sideslip"][window]))),
             "speed_ss_kmh": 3.6 * float(np.mean(result["vx"][window])),
         }
-        t50 = self.start_s + 0.5 * self.ramp_s
+        # ISO 7401 times are counted from the instant the hand wheel passes half its step.
+        half = np.nonzero(np.abs(hw) >= 0.5 * abs(amp))[0]
+        t50 = float(t[half[0]]) if len(half) else self.start_s + 0.5 * self.ramp_s
         in_hold = (t >= self.start_s) & (t <= t_end_hold)
         reached = np.nonzero(in_hold & (sign * r >= 0.9 * abs(r_ss)))[0]
         if len(reached):
@@ -110,7 +126,7 @@ class StepSteer:
         i_peak = np.argmax(np.where(in_hold, sign * r, -np.inf))
         out["peak_response_time_s"] = float(t[i_peak] - t50)
         out["overshoot_pct"] = 100.0 * (sign * r[i_peak] - abs(r_ss)) / abs(r_ss) if r_ss else 0.0
-        if abs(ay_ss) > 1e-3 and derived is not None and deck is not None:
+        if abs(ay_ss) > 1e-3 and deck is not None:
             # Road-wheel angle from the hand wheel; K = (delta - L r / V) / ay (ISO 4138 sense).
             v = float(np.mean(result["vx"][window]))
             delta = amp / deck.steering_ratio

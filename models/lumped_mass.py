@@ -9,7 +9,6 @@ down, so the roll centre is on the ground and there is no camber change.
 """
 from __future__ import annotations
 
-import numpy as np
 from exudyn.itemInterface import MarkerBodiesRelativeTranslationCoordinate
 
 from fidelity.deck import Deck

@@ -1,7 +1,6 @@
 """The deck: the shipped sedan loads; bad decks fail with the file, the key path and the expectation."""
 import copy
 import math
-from pathlib import Path
 
 import pytest
 import yaml

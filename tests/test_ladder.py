@@ -1,6 +1,5 @@
 """The four rungs from one deck, held to each other and to theory: static loads, degrees of
 freedom, the 0.3 g steady state, straight running, symmetry, and the K&C rig."""
-import math
 
 import numpy as np
 import pytest
