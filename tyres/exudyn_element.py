@@ -3,17 +3,21 @@
 How the tyre enters the equations (measured choices; figures in benchmarks/ and the issue notes):
 
 * A wheel is its carrier body (knuckle, axle or upright, which carries the wheel's mass and
-  transverse inertia) plus a one-coordinate spin node with the wheel's spin inertia. The spin
-  node makes drive and brake couplers plain coordinate constraints, keeps spinning rigid bodies
-  (and their need for numerical damping) out of the system, and is about 1.6 times faster than
-  a wheel body on a revolute joint.
+  transverse inertia) plus a one-coordinate spin node with the wheel's spin inertia; the
+  gyroscopic moment of the spin is applied to the carrier. The spin node makes drive and brake
+  couplers plain coordinate constraints and keeps spinning rigid bodies (and the numerical
+  damping they need) out of the system; in a prototype it ran 1.6 times faster than a wheel
+  body on a revolute joint (76x against 47x real time, car without tyre arithmetic).
 * Tyre forces are evaluated once per step, before it (pre-step function), in plain floats, and
   applied as loads: cheap, and accurate for the heavy body degrees of freedom.
-* The wheel spin is the one stiff coupling (dFx/domega = Cs r^2 / |vx|, very large at low
-  speed and when locked). It is made implicit: the spin torque's linearisation -c (omega -
-  omega_n) is a damper from the spin coordinate to ground that the solver treats inside its
-  Newton iteration, with c updated every step. Brakes add their own c, so a wheel can lock and
-  a car brake to rest with a 5 ms step.
+* Two couplings are too stiff for that. The wheel spin (dFx/domega = Cs r^2 / |vx|, large at
+  low speed and when a brake locks) and the radial load on a light unsprung mass. Each goes
+  into the solver as its linearisation, a spring-damper to ground that Newton treats
+  implicitly, with what it applies at the step's start taken off the explicit load, so the
+  total is the tyre's force to first order at the step's end. The slopes are re-set only when
+  they drift (any slope is consistent), which keeps the Jacobian valid between steps.
+  benchmarks/bench_tyre_element.py shows the fully explicit alternative failing at 3 m/s and
+  never stopping a braked wheel, at a 5 ms step.
 """
 from __future__ import annotations
 
@@ -239,7 +243,7 @@ class FialaTyre:
         self.kappa = self.alpha = self.inclination = 0.0
         self.loaded_radius = params.unloaded_radius
         # Radial load is stiff on light unsprung masses: its linearisation goes into the solver
-        # as a spring-damper to ground (see module notes), re-set every step.
+        # as a spring-damper to ground (see module notes).
         self.implicit = implicit
         self.oRadial = self._add_radial_spring(mbs)
         self._vx_last = None
@@ -266,8 +270,6 @@ class FialaTyre:
         t[2] += gyro[2]
         if not state.in_contact:
             self._set_radial(mbs, 0.0, 0.0)
-            k_lin, c_lin = self._radial
-            wheel.force[2] += k_lin * (centre[2] - self._road_z - self._radial_offset) + c_lin * velocity[2]
             self.fx = self.fy = self.fz = self.mz = 0.0
             self.kappa = self.alpha = 0.0
             self.kappa_state = 0.0
@@ -318,8 +320,8 @@ class FialaTyre:
         c = r * dfx * dkappa_domega
         wheel.spin_torque += m_spin
         wheel.spin_drift = dvx / r
-        if abs(state.spin_rate * r) < 1.0:
-            c += p.rolling_resistance * fz * r
+        if abs(spin * r) < LOW_SPEED:
+            c += p.rolling_resistance * fz * r / LOW_SPEED
         wheel.spin_damping += c
         self.fx, self.fy, self.fz, self.mz = fx, fy, fz, mz
         self.kappa, self.alpha = kappa, alpha
