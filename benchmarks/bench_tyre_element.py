@@ -57,6 +57,19 @@ def main() -> None:
     print(f"  fiala_point                {per_call(lambda: fiala_point(TYRE, 4000.0, 0.02, 0.03)):7.2f}")
     args = ((0.0, 0.78, 0.3), (27.0, 0.1, 0.0), (0.0, 90.0, 0.1), (0.0, 1.0, 0.0), 0.316, 0.0)
     print(f"  contact_kinematics         {per_call(lambda: contact_kinematics(*args)):7.2f}")
+    from fidelity.deck import load_deck
+    from fidelity.simulate import build, static_equilibrium, start_moving
+    deck = load_deck("sedan")
+    _, mbs, vehicle = build("roll_stiffness", deck)
+    start_moving(mbs, vehicle, static_equilibrium(mbs, vehicle), 27.8)
+    tyre, wheel = vehicle.tyres["fl"], vehicle.wheels["fl"]
+
+    def one_tyre():
+        wheel.begin_step()
+        tyre.update(mbs, 0.005)
+        wheel.apply(mbs)
+    print(f"  one tyre per step (read, evaluate, apply) {per_call(one_tyre, 5000):7.2f}")
+    print(f"  whole car per step (4 tyres, inputs)     {per_call(lambda: vehicle.step(mbs, 0.005), 5000):7.2f}")
     print("\nquarter car, 5 ms step:")
     for label, speed, brake in (("rolling 28 m/s", 28.0, 0.0), ("rolling 3 m/s", 3.0, 0.0),
                                 ("locked brake from 20 m/s", 20.0, 3000.0)):

@@ -64,7 +64,7 @@ def static_equilibrium(mbs, vehicle: Vehicle) -> np.ndarray:
     return np.array(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current))
 
 
-def _start_moving(mbs, vehicle: Vehicle, coords: np.ndarray, speed: float):
+def start_moving(mbs, vehicle: Vehicle, coords: np.ndarray, speed: float):
     """Initial state: static coordinates, all bodies at `speed` forward, wheels rolling."""
     vel = np.zeros_like(coords)
     for node in vehicle.rigid_nodes:
@@ -168,7 +168,7 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
         meta.update(status="failed", message=str(exc), wall_time_s=_time.perf_counter() - wall0,
                     real_time_factor=0.0)
         return Result(recorder.channels(), meta)
-    _start_moving(mbs, vehicle, coords, manoeuvre.initial_speed)
+    start_moving(mbs, vehicle, coords, manoeuvre.initial_speed)
     drive = manoeuvre.driver(vehicle)
     failure = []
 
