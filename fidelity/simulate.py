@@ -76,8 +76,8 @@ def start_moving(mbs, vehicle: Vehicle, coords: np.ndarray, speed: float):
         centre = mbs.GetObjectOutputBody(tyre.wheel.carrier, _OUT.Position,
                                          tyre.wheel.local_position,
                                          configuration=exu.ConfigurationType.Current)
-        radii[name] = tyre.params.unloaded_radius - max(
-            0.0, tyre.params.unloaded_radius - centre[2])
+        # Rolling without slip on the statically loaded radius.
+        radii[name] = min(tyre.params.unloaded_radius, float(centre[2]) - tyre.road.height(*centre[:2]))
         rate = speed / radii[name]
         vel[mbs.GetNodeODE2Index(vehicle.wheels[name].nSpin)] = rate
     rotor = vehicle.driveline.nRotor

@@ -18,6 +18,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from fidelity.deck import Deck
 from fidelity.derive import Derived
 from fidelity.kinematics import spin_axis
+from fidelity.vehicle import Vehicle
 from tyres.exudyn_element import FialaTyre, Wheel
 
 GRAVITY = [0.0, 0.0, -9.81]
@@ -235,8 +236,6 @@ def steered_knuckle(mbs, hand: HandWheel, carrier, centre, mass: float, inertia,
 def finish(mbs, rung: str, deck: Deck, derived: Derived, bChassis, wheels: dict, tyres: dict,
            hand: HandWheel, rigid_nodes: list, notes: list, dampers=None, **extra):
     """The driveline and the `Vehicle` handle, common to every builder."""
-    from fidelity.vehicle import Vehicle
-
     driveline = Driveline(mbs, deck, bChassis, wheels)
     step_parts = [dampers] if dampers is not None and dampers.items else []
     return Vehicle(rung=rung, deck=deck, derived=derived, bChassis=bChassis, wheels=wheels,
