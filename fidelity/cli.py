@@ -95,11 +95,13 @@ def _kc_parser() -> argparse.ArgumentParser:
 
 def _kc(argv) -> int:
     from fidelity.deck import DeckError, load_deck
+    from fidelity.derive import derive
     from fidelity.kc import RIG_RUNGS, run_kc, write_kc
 
     args = _kc_parser().parse_args(argv)
     try:
         deck = load_deck(args.deck)
+        derive(deck)
         chosen = list(RIG_RUNGS) if args.fidelity == "all" else [
             f.strip() for f in args.fidelity.split(",") if f.strip()]
         for f in chosen:
@@ -170,6 +172,7 @@ def _tyre(argv) -> int:
 def _compare(argv) -> int:
     from fidelity.compare import format_table, run_comparison, write_outputs
     from fidelity.deck import DeckError, load_deck
+    from fidelity.derive import derive
     from fidelity.simulate import DEFAULT_STEP
     from manoeuvres import make
     from models import rungs
@@ -184,6 +187,7 @@ def _compare(argv) -> int:
             import yaml
             deck_overrides[key.strip()] = yaml.safe_load(value)
         deck = load_deck(args.deck, deck_overrides)
+        derive(deck)       # the hardpoints must make a working linkage before anything runs
         manoeuvre = make(args.manoeuvre, _parse_params(args.param))
         available = rungs()
         chosen = available if args.fidelity == "all" else [f.strip() for f in args.fidelity.split(",") if f.strip()]

@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from fidelity.deck import Deck
+from fidelity.deck import Deck, DeckError
 from fidelity.kinematics import DoubleWishbone, roll_centre_height, steer_per_rack
 
 G = 9.81
@@ -175,11 +175,16 @@ def _axle(deck: Deck, name: str, static_load: float) -> AxleDerived:
     axle = deck.axle(name)
     over = deck.overrides
     linkage = DoubleWishbone(axle.hardpoints, axle.static_camber_deg, axle.static_toe_deg)
-    rates = linkage.rates()
+    try:
+        rates = linkage.rates()
+        _, design = linkage.at_travel(0.0)
+    except ValueError as exc:
+        raise DeckError(f"{deck.source}: suspension.{name}.hardpoints: expected a double wishbone "
+                        f"that can move about its design position ({exc})") from None
     mr = rates["motion_ratio"]
     if mr <= 0.05:
-        raise ValueError(f"{deck.source}: suspension.{name}.hardpoints: the spring barely moves "
-                         f"with the wheel (motion ratio {mr:.3f}); check spring_lower/spring_upper")
+        raise DeckError(f"{deck.source}: suspension.{name}.hardpoints: expected a spring that moves "
+                        f"with the wheel (motion ratio {mr:.3f}); check spring_lower/spring_upper")
     t = 2 * axle.half_track
     wheel_rate = over.get(f"wheel_rate_{name}", axle.spring_rate * mr ** 2)
     damping = axle.damper.slope() * mr ** 2
@@ -189,7 +194,6 @@ def _axle(deck: Deck, name: str, static_load: float) -> AxleDerived:
     rc = over.get(f"roll_centre_height_{name}",
                   roll_centre_height(contact[1], contact[2], rates["instant_centre"]))
     ca = over.get(f"cornering_stiffness_{name}", 2 * deck.tyre.cornering_stiffness(static_load))
-    _, design = linkage.at_travel(0.0)
     spring_force = (static_load - axle.unsprung_mass * G) / mr
     if axle.spring_free_length is not None:
         # The deck's free length decides the preload; the car then settles off design height.

@@ -47,6 +47,8 @@ def test_default_run_writes_results(tmp_path, capsys, monkeypatch):
     (["--deck-param", "body.mass=-5"], "body.mass: expected a number > 0"),
     (["--step", "0.5"], "--step 0.5: expected"),
     (["--road-mu", "0"], "--road-mu 0.0: expected 0 < mu <= 2"),
+    (["--deck-param", "suspension.front.hardpoints.spring_lower=[0.2, 0.36, 0.148]"],
+     "suspension.front.hardpoints: expected a spring that moves with the wheel"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     proc = run_cli(args, tmp_path)
