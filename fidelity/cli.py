@@ -127,7 +127,7 @@ def _kc(argv) -> int:
             values = [results[r][axle].summary.get(k, float("nan")) for r in chosen]
             values.append(analytic.get(k, float("nan")))
             # Round-off of exact zeros (no camber change on the lumped mass) prints as 0.
-            print(f"{k:<36}" + "".join(f"{(0.0 if abs(v) < 1e-9 else v):>16.4g}" for v in values))
+            print(f"{k:<36}" + "".join(f"{(0.0 if abs(v) < 1e-6 else v):>16.4g}" for v in values))
     print(f"\nwrote {len(written)} files to {out}/")
     return 0
 
