@@ -3,6 +3,7 @@
     compare-fidelity [DECK] [--manoeuvre NAME] [--param KEY=VALUE ...] [--fidelity LIST] [--out DIR]
     compare-fidelity tyre [FILE] [--out DIR]
     compare-fidelity kc [DECK] [--fidelity LIST] [--out DIR]
+    compare-fidelity regress [--update] [--baselines DIR] [--plots DIR]
 
 Bad input exits with status 2 and one line naming the file or option, the key and what was
 expected. A run that fails numerically is reported (when and why), the other rungs' results
@@ -14,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-SUBCOMMANDS = ("tyre", "kc")
+SUBCOMMANDS = ("tyre", "kc", "regress")
 
 
 def _parse_params(items: list[str]) -> dict:
@@ -41,7 +42,8 @@ def _compare_parser() -> argparse.ArgumentParser:
                     "the linkage model, and the cost.",
         epilog="Other commands: 'compare-fidelity tyre [FILE]' plots a tyre property file's "
                "characteristics; 'compare-fidelity kc [DECK]' runs the virtual kinematics and "
-               "compliance rig (see their --help).")
+               "compliance rig; 'compare-fidelity regress' checks the committed baselines "
+               "(see their --help).")
     p.add_argument("deck", nargs="?", default="sedan",
                    help="vehicle deck: a YAML file or the name of a shipped deck (default: sedan)")
     p.add_argument("--manoeuvre", "-m", default="step_steer", choices=sorted(CATALOGUE),
@@ -132,6 +134,36 @@ def _kc(argv) -> int:
     return 0
 
 
+def _regress(argv) -> int:
+    from fidelity.regression import CASES, run_regression
+
+    p = argparse.ArgumentParser(
+        prog="compare-fidelity regress",
+        description="Run the regression cases on every rung, compare metrics and channels with "
+                    f"the committed baselines ({', '.join(c[0] for c in CASES)}) and plot the "
+                    "current runs over them. Exit status 1 on a regression.")
+    p.add_argument("--update", action="store_true",
+                   help="write the current numbers as the new baselines")
+    p.add_argument("--baselines", type=Path, default=Path("results") / "baselines",
+                   help="baseline folder (default: results/baselines/)")
+    p.add_argument("--plots", type=Path, default=Path("results") / "plots",
+                   help="plot folder (default: results/plots/)")
+    args = p.parse_args(argv)
+    progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
+    cases = run_regression(args.baselines, args.plots, update=args.update, progress=progress)
+    failed = False
+    for case in cases:
+        if case.problems:
+            failed = True
+            print(f"{case.name}: REGRESSION")
+            for line in case.problems:
+                print(f"  {line}")
+        else:
+            print(f"{case.name}: {'baseline written' if args.update else 'matches the baseline'}")
+    print(f"plots in {args.plots}/")
+    return 1 if failed else 0
+
+
 def _fail(message: str) -> int:
     print(f"compare-fidelity: error: {message}", file=sys.stderr)
     return 2
@@ -143,6 +175,8 @@ def main(argv: list[str] | None = None) -> int:
         return _tyre(argv[1:])
     if argv and argv[0] == "kc":
         return _kc(argv[1:])
+    if argv and argv[0] == "regress":
+        return _regress(argv[1:])
     return _compare(argv)
 
 

@@ -1,0 +1,169 @@
+"""Regression against committed baselines: the same runs, the same numbers.
+
+Each case (deck, manoeuvre, parameters) is run on every rung; its metrics and a thinned copy
+of the main channels are compared with ``results/baselines/<case>.json``, and a plot of the
+current run over the baseline goes to ``results/plots/<case>.png`` (CI regenerates these).
+
+    compare-fidelity regress            # compare, plot, exit 1 on a regression
+    compare-fidelity regress --update   # accept the current numbers as the new baselines
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fidelity.compare import COST_KEYS, run_comparison
+from fidelity.deck import load_deck
+from manoeuvres import make
+from models import rungs
+
+# (name, deck, manoeuvre, parameters)
+CASES = (
+    ("sedan_step_steer", "sedan", "step_steer", {}),
+    ("sedan_step_steer_60deg", "sedan", "step_steer", {"handwheel_deg": 60.0, "speed_kmh": 80.0}),
+)
+CHANNELS = ("yaw_rate", "ay", "roll", "sideslip", "vx", "fz_fl", "fz_rr")
+THIN = 4                       # keep every 4th sample (20 ms at the default step)
+METRIC_RTOL = 1e-3
+TIME_METRIC_ATOL = 0.0051      # one step: a response time may move by a sample
+CHANNEL_TOL = 0.01             # of the channel's range in the baseline
+
+
+@dataclass
+class CaseResult:
+    name: str
+    current: dict
+    baseline: dict | None
+    problems: list
+
+
+def run_case(name: str, deck_name: str, manoeuvre_name: str, params: dict, progress=None) -> dict:
+    """Metrics and thinned channels of one case on every rung."""
+    comp = run_comparison(load_deck(deck_name), make(manoeuvre_name, params), rungs(),
+                          progress=progress)
+    out = {"case": name, "deck": deck_name, "manoeuvre": manoeuvre_name, "params": params,
+           "metrics": {}, "channels": {}}
+    for rung, values in comp.metrics.items():
+        out["metrics"][rung] = {k: v for k, v in values.items()
+                                if k not in COST_KEYS and k not in ("message",)}
+        result = comp.results[rung]
+        if result.channels:
+            # Six digits are far inside the 1 % channel tolerance and keep the files small.
+            out["channels"][rung] = {c: [float(f"{v:.6g}") for v in result[c][::THIN]]
+                                     for c in ("time",) + CHANNELS}
+    return out
+
+
+def compare(current: dict, baseline: dict) -> list[str]:
+    """Differences beyond tolerance, one line each (empty: no regression)."""
+    problems = []
+    for rung, metrics in baseline["metrics"].items():
+        now = current["metrics"].get(rung)
+        if now is None:
+            problems.append(f"{rung}: missing from the current run")
+            continue
+        for key, ref in metrics.items():
+            value = now.get(key)
+            if isinstance(ref, str) or isinstance(value, str):
+                if ref != value:
+                    problems.append(f"{rung}.{key}: {value!r}, baseline {ref!r}")
+                continue
+            if value is None or ref is None:
+                if value != ref:
+                    problems.append(f"{rung}.{key}: {value}, baseline {ref}")
+                continue
+            tol = TIME_METRIC_ATOL if key.endswith("_time_s") else METRIC_RTOL * abs(ref) + 1e-9
+            if not math.isfinite(value) or abs(value - ref) > tol:
+                problems.append(f"{rung}.{key}: {value:.6g}, baseline {ref:.6g}")
+    for rung, channels in baseline["channels"].items():
+        now = current["channels"].get(rung)
+        if now is None:
+            continue
+        n = min(len(now["time"]), len(channels["time"]))
+        for c in CHANNELS:
+            ref = np.asarray(channels[c][:n])
+            value = np.asarray(now[c][:n])
+            span = max(float(np.ptp(ref)), 1e-12)
+            worst = float(np.max(np.abs(value - ref))) if n else 0.0
+            if worst > CHANNEL_TOL * span:
+                problems.append(f"{rung}.{c}: differs by {worst:.3g} ({100 * worst / span:.1f} % "
+                                f"of its range)")
+    return problems
+
+
+def plot_case(current: dict, baseline: dict | None, path: Path) -> Path:
+    """Current run (solid) over the baseline (dashed black), channel by channel."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    scale = {"yaw_rate": (math.degrees(1), "yaw rate [deg/s]"), "ay": (1 / 9.81, "ay [g]"),
+             "roll": (math.degrees(1), "roll [deg]"), "sideslip": (math.degrees(1), "sideslip [deg]"),
+             "vx": (3.6, "speed [km/h]"), "fz_fl": (1e-3, "Fz front left [kN]"),
+             "fz_rr": (1e-3, "Fz rear right [kN]")}
+    fig, axes = plt.subplots(4, 2, figsize=(13, 11), sharex=True, constrained_layout=True)
+    axes = axes.ravel()
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (rung, channels) in enumerate(current["channels"].items()):
+        for ax, c in zip(axes, CHANNELS):
+            k, label = scale[c]
+            ax.plot(channels["time"], np.asarray(channels[c]) * k, color=colors[i % len(colors)],
+                    label=rung, lw=1.3)
+            if baseline and rung in baseline["channels"]:
+                ref = baseline["channels"][rung]
+                ax.plot(ref["time"], np.asarray(ref[c]) * k, "--", color="black", lw=0.8,
+                        label="baseline" if i == 0 else None)
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].axis("off")
+    axes[-2].set_xlabel("time [s]")
+    axes[-3].set_xlabel("time [s]")
+    params = ", ".join(f"{k}={v:g}" for k, v in current["params"].items()) or "defaults"
+    fig.suptitle(f"regression: {current['case']} ({current['manoeuvre']}, {params}); "
+                 "dashed: committed baseline")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".part.png")
+    fig.savefig(tmp, dpi=90)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def run_regression(baselines: Path, plots: Path, update: bool = False, progress=None) -> list[CaseResult]:
+    """Run every case; compare with (or, with `update`, write) its baseline; plot."""
+    out = []
+    for name, deck_name, manoeuvre_name, params in CASES:
+        current = run_case(name, deck_name, manoeuvre_name, params, progress)
+        path = baselines / f"{name}.json"
+        baseline = json.loads(path.read_text()) if path.is_file() else None
+        if update:
+            baselines.mkdir(parents=True, exist_ok=True)
+            _write_baseline(path, current)
+            problems = []
+        elif baseline is None:
+            problems = [f"no baseline {path} (run 'compare-fidelity regress --update')"]
+        else:
+            problems = compare(current, baseline)
+        plot_case(current, None if update else baseline, plots / f"{name}.png")
+        out.append(CaseResult(name, current, baseline, problems))
+    return out
+
+
+def _write_baseline(path: Path, case: dict) -> None:
+    """Readable JSON: metrics indented, each channel on one line (diffs stay short)."""
+    head = {k: v for k, v in case.items() if k != "channels"}
+    text = json.dumps(head, indent=2)[:-2] + ',\n  "channels": {\n'
+    rungs_text = []
+    for rung, channels in case["channels"].items():
+        lines = ",\n".join(f'      "{c}": {json.dumps(values)}' for c, values in channels.items())
+        rungs_text.append(f'    "{rung}": {{\n{lines}\n    }}')
+    text += ",\n".join(rungs_text) + "\n  }\n}\n"
+    json.loads(text)    # what is written must read back
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(text)
+    tmp.replace(path)
