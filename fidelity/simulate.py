@@ -55,7 +55,10 @@ def static_equilibrium(mbs, vehicle: Vehicle) -> np.ndarray:
     ss.staticSolver.useLoadFactor = False
     ss.solution.file.write = False
     ss.linearSolver.ignoreSingularJacobian = True
-    ok = mbs.SolveStatic(ss)
+    try:
+        ok = mbs.SolveStatic(ss)
+    except Exception as exc:   # Exudyn raises on a singular or diverging Newton
+        raise SimulationFailed(f"static equilibrium on the tyres failed ({str(exc).splitlines()[0]})") from None
     if not ok:
         raise SimulationFailed("static equilibrium on the tyres did not converge")
     for name in WHEELS:
