@@ -120,7 +120,8 @@ def _kc(argv) -> int:
     from fidelity.kc import analytic_summary
     keys = ("wheel_rate_N_per_m", "motion_ratio", "roll_stiffness_Nm_per_rad",
             "roll_centre_height_m", "camber_gain_deg_per_m", "bump_steer_deg_per_m",
-            "camber_to_ground_in_2deg_roll_deg")
+            "camber_to_ground_in_2deg_roll_deg", "lateral_compliance_steer_deg_per_kN",
+            "lateral_compliance_camber_deg_per_kN", "lateral_compliance_mm_per_kN")
     for axle in ("front", "rear"):
         analytic = analytic_summary(deck, axle)
         title = f"{deck.name}, {axle} axle"

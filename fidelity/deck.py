@@ -54,6 +54,27 @@ class Damper:
 
 
 @dataclass(frozen=True)
+class Bushings:
+    """Rubber bushings at the arm pivots of the linkage rung (each pivot one bushing).
+
+    Parameters
+    ----------
+    radial, axial : float
+        Translational rates across and along the pivot axis [N/m].
+    conical, torsional : float
+        Rotational rates about a radial axis and about the pivot axis [N m/rad].
+    damping_time : float
+        Damping as stiffness times this time [s].
+    """
+
+    radial: float
+    axial: float
+    conical: float
+    torsional: float
+    damping_time: float = 5e-4
+
+
+@dataclass(frozen=True)
 class Axle:
     """One axle's suspension (left side given; the right is its mirror).
 
@@ -78,6 +99,8 @@ class Axle:
         Spin inertia of wheel and tyre [kg m^2].
     static_camber_deg, static_toe_deg : float
         Static wheel alignment [deg]: camber negative top inward, toe positive toe-in.
+    bushings : Bushings or None
+        Arm-pivot bushings of the linkage rung; None: ideal revolute joints.
     """
 
     hardpoints: dict
@@ -90,6 +113,7 @@ class Axle:
     wheel_spin_inertia: float
     static_camber_deg: float
     static_toe_deg: float
+    bushings: Bushings | None = None
 
     @property
     def wheel_centre(self) -> np.ndarray:
@@ -368,7 +392,7 @@ class _Reader:
 
     def axle(self, data, where) -> Axle:
         self.section(data, where, ("hardpoints", "spring", "damper", "unsprung"),
-                     ("anti_roll_bar", "alignment"))
+                     ("anti_roll_bar", "alignment", "bushings"))
         hp_data = self.section(data["hardpoints"], f"{where}.hardpoints", HARDPOINTS)
         hardpoints = {k: self.vector(hp_data, k, f"{where}.hardpoints") for k in HARDPOINTS}
         for k, p in hardpoints.items():
@@ -403,6 +427,17 @@ class _Reader:
         if (not isinstance(inertia, list) or len(inertia) != 3
                 or any(isinstance(v, bool) or not isinstance(v, (int, float)) or v <= 0 for v in inertia)):
             self.fail(f"{where}.unsprung.inertia", "3 positive principal moments [kg m^2]", inertia)
+        bushings = None
+        if data.get("bushings") is not None:
+            b = self.section(data["bushings"], f"{where}.bushings", ("radial", "axial", "conical",
+                                                                     "torsional"), ("damping_time",))
+            w = f"{where}.bushings"
+            bushings = Bushings(radial=self.number(b, "radial", w, low=0.0, strict_low=True),
+                                axial=self.number(b, "axial", w, low=0.0, strict_low=True),
+                                conical=self.number(b, "conical", w, low=0.0),
+                                torsional=self.number(b, "torsional", w, low=0.0),
+                                damping_time=self.number(b, "damping_time", w, low=0.0,
+                                                         high=0.1, default=5e-4))
         align = self.section(data.get("alignment") or {}, f"{where}.alignment", (),
                              ("camber_deg", "toe_deg"))
         return Axle(
@@ -417,7 +452,8 @@ class _Reader:
             static_camber_deg=self.number(align, "camber_deg", f"{where}.alignment", low=-10.0,
                                           high=10.0, default=0.0),
             static_toe_deg=self.number(align, "toe_deg", f"{where}.alignment", low=-5.0, high=5.0,
-                                       default=0.0))
+                                       default=0.0),
+            bushings=bushings)
 
     def tyre(self, data):
         self.section(data, "tyre", ("file",))

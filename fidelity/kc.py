@@ -4,7 +4,9 @@ The body of a rung is fixed to ground and each wheel centre stands on a stiff ve
 (the tyre's radial spring, made stiff and free sideways, so the contact patch can scrub).
 Moving the pads in parallel (bump) and in opposition (roll) and solving the statics at each
 position gives, per axle: wheel rate, motion ratio (linkage), camber gain, bump steer, lateral
-scrub and the kinematic roll centre height, roll stiffness, and the camber change in roll.
+scrub and the kinematic roll centre height, roll stiffness, and the camber change in roll; a
+lateral force on the contact patches gives the compliance steer, camber and displacement per
+kN (zero with ideal joints, the bushings' effect with them).
 """
 from __future__ import annotations
 
@@ -61,19 +63,32 @@ class _Rig:
         self.settings = exu.SimulationSettings()
         ss = self.settings
         ss.staticSolver.verboseMode = 0
-        ss.staticSolver.newton.relativeTolerance = 1e-10
-        ss.staticSolver.newton.absoluteTolerance = 1e-6
+        # Residuals are forces: 1e-4 N is far below anything measured, and reachable with
+        # stiff bushings (1e9 N/m) in the system too.
+        ss.staticSolver.newton.relativeTolerance = 1e-9
+        ss.staticSolver.newton.absoluteTolerance = 1e-4
         ss.staticSolver.newton.maxIterations = 50
         ss.staticSolver.useLoadFactor = False
         ss.solution.file.write = False
         ss.linearSolver.ignoreSingularJacobian = True
 
-    def solve(self, travel: dict) -> dict:
-        """Static state with each wheel centre `travel[name]` [m] above design."""
+    def solve(self, travel: dict, lateral: dict | None = None) -> dict:
+        """Static state with each wheel centre `travel[name]` [m] above design.
+
+        `lateral[name]` [N] pushes that wheel's contact patch sideways (+y), as a cornering
+        force would (applied at the wheel centre with its moment about the patch).
+        """
         mbs = self.mbs
         for name, tyre in self.vehicle.tyres.items():
             z = self.design[name][2] + travel.get(name, 0.0) - tyre._road_z
             mbs.SetObjectParameter(tyre.oRadial, "offset", [0.0, 0.0, z])
+            wheel = tyre.wheel
+            wheel.begin_step()
+            fy = (lateral or {}).get(name, 0.0)
+            radius = self.design[name][2] - tyre._road_z
+            wheel.force[1] = fy
+            wheel.torque[0] = radius * fy      # (P - C) x F with P - C = (0, 0, -radius)
+            wheel.apply(mbs)
         if not mbs.SolveStatic(self.settings):
             raise RuntimeError(f"K&C rig: static solve failed at travel {travel}")
         coords = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
@@ -163,6 +178,16 @@ def run_kc(deck: Deck, rung: str = "linkage") -> dict:
         kc.summary["camber_to_body_in_2deg_roll_deg"] = to_body
         # The body rolling +2 deg (right side down) leans the left wheel inward by 2 deg.
         kc.summary["camber_to_ground_in_2deg_roll_deg"] = to_body - 2.0
+        # Lateral force compliance: +-1 kN towards the car's centre line on both contact patches.
+        inward = {tag + "l": -1.0, tag + "r": 1.0}
+        push = [rig.solve({}, {n: 1000.0 * s * sign for n, s in inward.items()}) for sign in (1, -1)]
+        rig.solve({})
+        d_toe = push[0][tag + "l"]["toe"] - push[1][tag + "l"]["toe"]
+        d_camber = push[0][tag + "l"]["camber"] - push[1][tag + "l"]["camber"]
+        d_y = push[0][tag + "l"]["contact_y"] - push[1][tag + "l"]["contact_y"]
+        kc.summary["lateral_compliance_steer_deg_per_kN"] = math.degrees(d_toe) / 2.0
+        kc.summary["lateral_compliance_camber_deg_per_kN"] = math.degrees(d_camber) / 2.0
+        kc.summary["lateral_compliance_mm_per_kN"] = -1000.0 * d_y / 2.0
         results[axle] = kc
     return results
 

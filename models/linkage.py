@@ -45,6 +45,21 @@ def _arm(mbs, name, mass, pivot_a, pivot_b, outer, rigid_nodes):
     return rigid_body(mbs, name, mass, [i, i, i], centre, rigid_nodes), centre
 
 
+def _bushing(mbs, name, bBody, body_ref, bArm, arm_ref, point, axis, bushings):
+    """A six-axis spring-damper at an arm pivot, its third axis along the pivot axis."""
+    z = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    x = np.cross([0.0, 0.0, 1.0], z)
+    x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-9 else np.array([1.0, 0.0, 0.0])
+    frame = np.column_stack([x, np.cross(z, x), z])      # columns: joint axes in global
+    k = np.diag([bushings.radial, bushings.radial, bushings.axial,
+                 bushings.conical, bushings.conical, bushings.torsional])
+    mbs.CreateRigidBodySpringDamper(name=name, itemNumbers=[bBody, bArm],
+                                    localPosition0=(point - body_ref).tolist(),
+                                    localPosition1=(point - arm_ref).tolist(),
+                                    stiffness=k, damping=bushings.damping_time * k,
+                                    rotationMatrixJoint=frame, useGlobalFrame=True, show=False)
+
+
 @register("linkage")
 def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
     """Add the full linkage model of `deck` to `mbs` (same signature as every builder)."""
@@ -83,18 +98,22 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             centre = wheel_position(deck, name)
             bLower, lower_ref = _arm(mbs, f"lower_arm_{name}", LOWER_SHARE * m_u, hp["lca_front"],
                           hp["lca_rear"], hp["lca_outer"], rigid_nodes)
-            bUpper, _ = _arm(mbs, f"upper_arm_{name}", UPPER_SHARE * m_u, hp["uca_front"],
+            bUpper, upper_ref = _arm(mbs, f"upper_arm_{name}", UPPER_SHARE * m_u, hp["uca_front"],
                           hp["uca_rear"], hp["uca_outer"], rigid_nodes)
             bUpright = rigid_body(mbs, f"upright_{name}", UPRIGHT_SHARE * m_u, UPRIGHT_SHARE * i_u,
                                   centre, rigid_nodes)
             lower_axis = hp["lca_rear"] - hp["lca_front"]
             upper_axis = hp["uca_rear"] - hp["uca_front"]
-            mbs.CreateRevoluteJoint(name=f"lower_pivot_{name}", itemNumbers=[bChassis, bLower],
-                                    position=hp["lca_front"].tolist(), axis=lower_axis.tolist(),
-                                    show=False)
-            mbs.CreateRevoluteJoint(name=f"upper_pivot_{name}", itemNumbers=[bChassis, bUpper],
-                                    position=hp["uca_front"].tolist(), axis=upper_axis.tolist(),
-                                    show=False)
+            for arm, body, ref, axis in (("lower", bLower, lower_ref, lower_axis),
+                                         ("upper", bUpper, upper_ref, upper_axis)):
+                front, rear = hp[f"{arm[0]}ca_front"], hp[f"{arm[0]}ca_rear"]
+                if axle.bushings is None:
+                    mbs.CreateRevoluteJoint(name=f"{arm}_pivot_{name}", itemNumbers=[bChassis, body],
+                                            position=front.tolist(), axis=axis.tolist(), show=False)
+                else:
+                    for end, point in (("front", front), ("rear", rear)):
+                        _bushing(mbs, f"{arm}_{end}_bushing_{name}", bChassis, cg, body, ref,
+                                 point, axis, axle.bushings)
             mbs.CreateSphericalJoint(name=f"lower_ball_{name}", itemNumbers=[bLower, bUpright],
                                      position=hp["lca_outer"].tolist(), show=False)
             mbs.CreateSphericalJoint(name=f"upper_ball_{name}", itemNumbers=[bUpper, bUpright],
@@ -127,5 +146,6 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             (mL, rate_l), (mR, rate_r) = lower_rotation["l"], lower_rotation["r"]
             coordinate_coupling(mbs, mL, mR, axle.anti_roll_bar_rate * rate_l * rate_r)
     return finish(mbs, "linkage", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["ideal joints (no bushing compliance)"], dampers=dampers,
+                  ["ideal joints (no bushing compliance)" if deck.front.bushings is None
+                   and deck.rear.bushings is None else "arm pivots on bushings"], dampers=dampers,
                   items={"coil_overs": coil_overs})
