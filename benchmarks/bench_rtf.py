@@ -1,6 +1,6 @@
 """Benchmark: real-time factor of each rung on the 6 s step steer at 100 km/h.
 
-    python benchmarks/bench_rtf.py [--repeat N] [--step S]
+    python benchmarks/bench_rtf.py [--repeat N] [--step S] [--bushings 8e6,1.5e6,300,30]
 
 Prints, per rung, the best of N runs: wall time of the whole run (build, static equilibrium,
 solve), solver-loop time, real-time factor (simulated s per wall s) and Newton statistics.
@@ -24,8 +24,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--step", type=float, default=DEFAULT_STEP)
+    parser.add_argument("--bushings", metavar="RADIAL,AXIAL,CONICAL,TORSIONAL", default=None,
+                        help="put the linkage's arm pivots on bushings (N/m, N/m, N m/rad, N m/rad)")
     args = parser.parse_args()
     deck = load_deck("sedan")
+    if args.bushings:
+        from dataclasses import replace
+        from fidelity.deck import Bushings
+        b = Bushings(*(float(v) for v in args.bushings.split(",")))
+        deck = replace(deck, front=replace(deck.front, bushings=b), rear=replace(deck.rear, bushings=b))
     manoeuvre = StepSteer(speed_kmh=100.0, handwheel_deg=20.0, end_s=6.0)
     print(f"step steer 20 deg, 100 km/h, 6 s, step {args.step * 1000:g} ms, best of {args.repeat}; "
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
