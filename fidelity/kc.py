@@ -70,7 +70,6 @@ class _Rig:
         ss.staticSolver.newton.maxIterations = 50
         ss.staticSolver.useLoadFactor = False
         ss.solution.file.write = False
-        ss.linearSolver.ignoreSingularJacobian = True
 
     def solve(self, travel: dict, lateral: dict | None = None) -> dict:
         """Static state with each wheel centre `travel[name]` [m] above design.

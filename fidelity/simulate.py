@@ -54,7 +54,6 @@ def static_equilibrium(mbs, vehicle: Vehicle) -> np.ndarray:
     ss.staticSolver.numberOfLoadSteps = 1
     ss.staticSolver.useLoadFactor = False
     ss.solution.file.write = False
-    ss.linearSolver.ignoreSingularJacobian = True
     try:
         ok = mbs.SolveStatic(ss)
     except Exception as exc:   # Exudyn raises on a singular or diverging Newton
