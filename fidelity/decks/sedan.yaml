@@ -9,7 +9,8 @@
 #    line, ball joints just inside the wheel, coil-over on the lower arm), re-dimensioned
 #    for a 1.56 m track and a 205/55 R16 tyre;
 #  - roll centres about 50 mm front / 80 mm rear, ride frequencies 1.25 Hz front / 1.4 Hz
-#    rear, 25-30 % critical damping, roll gradient near 5 deg/g, 60 % front roll stiffness:
+#    rear, a third of critical damping, roll gradient 6-7 deg/g (suspension and tyres),
+#    60 % front roll stiffness:
 #    common chassis targets for this class.
 # The yaw inertia is set so that the dynamic index Izz / (m a b) is 0.92, the value the
 # lecture's Prodrive study preferred.
@@ -45,8 +46,8 @@ suspension:
       spring_lower: [ 0.000, 0.620, 0.160]
       spring_upper: [ 0.000, 0.560, 0.600]
       wheel_centre: [ 0.000, 0.780, 0.2966]
-    spring: {rate: 57000.0}          # N/m at the coil; wheel rate ~24 kN/m, 1.25 Hz
-    damper: {coefficient: 4400.0}    # N s/m at the damper; ~28 % critical at the wheel
+    spring: {rate: 57000.0}          # N/m at the coil; wheel rate 27 kN/m (24 with the tyre), 1.25 Hz
+    damper: {coefficient: 4400.0}    # N s/m at the damper; 34 % of critical at the wheel
     anti_roll_bar: {rate_at_wheel: 5300.0}
     unsprung: {mass: 42.0, inertia: [1.2, 1.0, 1.2], wheel_spin_inertia: 0.9}
     alignment: {camber_deg: -0.5, toe_deg: 0.0}
@@ -63,7 +64,7 @@ suspension:
       spring_lower: [-2.700, 0.630, 0.150]
       spring_upper: [-2.700, 0.580, 0.580]
       wheel_centre: [-2.700, 0.775, 0.3020]
-    spring: {rate: 44000.0}          # N/m at the coil; wheel rate ~21 kN/m, 1.4 Hz
+    spring: {rate: 44000.0}          # N/m at the coil; wheel rate 23 kN/m (21 with the tyre), 1.4 Hz
     damper: {coefficient: 3000.0}
     anti_roll_bar: {rate_at_wheel: 1700.0}
     unsprung: {mass: 38.0, inertia: [1.1, 0.9, 1.1], wheel_spin_inertia: 0.9}
