@@ -10,8 +10,7 @@
 #    for a 1.56 m track and a 205/55 R16 tyre;
 #  - roll centres about 50 mm front / 80 mm rear, ride frequencies 1.25 Hz front / 1.4 Hz
 #    rear, a third of critical damping, roll gradient 6-7 deg/g (suspension and tyres),
-#    60 % front roll stiffness:
-#    common chassis targets for this class.
+#    60 % front roll stiffness: common chassis targets for this class.
 # The yaw inertia is set so that the dynamic index Izz / (m a b) is 0.92, the value the
 # lecture's Prodrive study preferred.
 #
