@@ -99,7 +99,14 @@ def _euler(rot):
     return yaw, pitch, roll
 
 
-def _read_channels(mbs, vehicle: Vehicle, t: float) -> dict:
+# Channel names per wheel, built once: the step function fills them thousands of times.
+_TYRE_KEYS = tuple((name, f"fz_{name}", f"fy_{name}", f"fx_{name}", f"alpha_{name}",
+                    f"kappa_{name}", f"camber_{name}", f"steer_{name}" if name[0] == "f" else None,
+                    1.0 if name[1] == "l" else -1.0) for name in WHEELS)
+
+
+def _read_body(mbs, vehicle: Vehicle, t: float) -> dict:
+    """Body channels at the current state (what the driver sees)."""
     b = vehicle.bChassis
     origin = [0.0, 0.0, 0.0]
     p = mbs.GetObjectOutputBody(b, _OUT.Position, origin).tolist()
@@ -111,23 +118,30 @@ def _read_channels(mbs, vehicle: Vehicle, t: float) -> dict:
     c, s = math.cos(yaw), math.sin(yaw)
     vx = c * v[0] + s * v[1]
     vy = -s * v[0] + c * v[1]
-    out = {"time": t, "x": p[0], "y": p[1], "yaw": yaw, "vx": vx, "vy": vy, "yaw_rate": w[2],
-           "ax": c * a[0] + s * a[1], "ay": -s * a[0] + c * a[1], "roll": roll, "pitch": pitch,
-           "sideslip": math.atan2(vy, vx) if abs(vx) > 0.1 else 0.0,
-           "handwheel": vehicle.inputs.handwheel, "drive_torque": vehicle.inputs.drive_torque,
-           "brake_pedal": vehicle.inputs.brake_pedal}
-    for name in WHEELS:
+    return {"time": t, "x": p[0], "y": p[1], "yaw": yaw, "vx": vx, "vy": vy, "yaw_rate": w[2],
+            "ax": c * a[0] + s * a[1], "ay": -s * a[0] + c * a[1], "roll": roll, "pitch": pitch,
+            "sideslip": math.atan2(vy, vx) if abs(vx) > 0.1 else 0.0}
+
+
+def _add_tyres_and_inputs(out: dict, vehicle: Vehicle) -> dict:
+    """Tyre and input channels of the step just evaluated (same instant as the body's)."""
+    inputs = vehicle.inputs
+    out["handwheel"] = inputs.handwheel
+    out["drive_torque"] = inputs.drive_torque
+    out["brake_pedal"] = inputs.brake_pedal
+    yaw = out["yaw"]
+    for name, fz, fy, fx, alpha, kappa, camber, steer, side in _TYRE_KEYS:
         tyre = vehicle.tyres[name]
-        axis = tyre.wheel.spin_axis
-        out[f"fz_{name}"] = tyre.fz
-        out[f"fy_{name}"] = tyre.fy
-        out[f"fx_{name}"] = tyre.fx
-        out[f"alpha_{name}"] = tyre.alpha
-        out[f"kappa_{name}"] = tyre.kappa
-        out[f"camber_{name}"] = tyre.inclination if name[1] == "l" else -tyre.inclination
-        if name[0] == "f":
-            steer = math.atan2(-axis[0], axis[1]) - yaw
-            out[f"steer_{name}"] = (steer + math.pi) % (2 * math.pi) - math.pi
+        out[fz] = tyre.fz
+        out[fy] = tyre.fy
+        out[fx] = tyre.fx
+        out[alpha] = tyre.alpha
+        out[kappa] = tyre.kappa
+        out[camber] = side * tyre.inclination
+        if steer is not None:
+            axis = tyre.wheel.spin_axis
+            angle = math.atan2(-axis[0], axis[1]) - yaw
+            out[steer] = (angle + math.pi) % (2 * math.pi) - math.pi
     return out
 
 
@@ -176,21 +190,19 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
 
     def pre_step(mbs, t_end):
         t = t_end - step          # the state read here is the one at the start of the step
-        channels = _read_channels(mbs, vehicle, t)
+        channels = _read_body(mbs, vehicle, t)
         problem = _check(channels)
+        if not problem:
+            drive(t, channels)
+        vehicle.step(mbs, step)   # tyres evaluated at this state: their channels belong to t
+        recorder.append(_add_tyres_and_inputs(channels, vehicle))
         if problem:
             failure.append(f"t = {t:.3f} s: {problem}")
-            recorder.append(channels)
             return False
-        drive(t, channels)
-        vehicle.step(mbs, step)
-        channels.update(handwheel=vehicle.inputs.handwheel, drive_torque=vehicle.inputs.drive_torque,
-                        brake_pedal=vehicle.inputs.brake_pedal)
-        recorder.append(channels)
         return True
 
     # Loads at t = 0 for the solver's initial accelerations.
-    drive(0.0, _read_channels(mbs, vehicle, 0.0))
+    drive(0.0, _read_body(mbs, vehicle, 0.0))
     vehicle.step(mbs, step)
     mbs.SetPreStepUserFunction(pre_step)
     ss = solver_settings(manoeuvre.end_time, step)
@@ -202,11 +214,12 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
         failure.append(f"t = {t_fail:.3f} s: the solver diverged ({str(exc).splitlines()[0]})")
     solve_time = _time.perf_counter() - solve0
     if not failure:
-        last = _read_channels(mbs, vehicle, manoeuvre.end_time)
+        last = _read_body(mbs, vehicle, manoeuvre.end_time)
         problem = _check(last)
         if problem:
             failure.append(f"t = {manoeuvre.end_time:.3f} s: {problem}")
-        recorder.append(last)
+        vehicle.step(mbs, step)   # the tyres at the final state (nothing is solved after)
+        recorder.append(_add_tyres_and_inputs(last, vehicle))
     wall = _time.perf_counter() - wall0
     simulated = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
     meta.update(wall_time_s=wall, solve_time_s=solve_time,
