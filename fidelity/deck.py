@@ -39,12 +39,20 @@ class Damper:
     table: tuple[tuple[float, float], ...] | None = None
 
     def force(self, velocity: float) -> float:
-        """Force [N] opposing an extension velocity [m/s] (> 0 extending) is negative."""
+        """Force [N] opposing an extension velocity [m/s] (> 0 extending) is negative.
+
+        Tables are interpolated linearly and held constant beyond their ends, in plain floats
+        (it runs every step).
+        """
         if self.table is None:
             return -self.coefficient * velocity
-        v = [p[0] for p in self.table]
-        f = [p[1] for p in self.table]
-        return -float(np.interp(velocity, v, f))
+        table = self.table
+        if velocity <= table[0][0]:
+            return -table[0][1]
+        for (v0, f0), (v1, f1) in zip(table, table[1:]):
+            if velocity <= v1:
+                return -(f0 + (f1 - f0) * (velocity - v0) / (v1 - v0))
+        return -table[-1][1]
 
     def slope(self) -> float:
         """Linear-equivalent coefficient [N s/m]: the table's slope through +-0.1 m/s."""
