@@ -2,10 +2,9 @@
 
     python benchmarks/bench_rtf.py [--repeat N] [--step S] [--bushings 8e6,1.5e6,300,30]
 
-Prints, per rung, the best of N runs: wall time of the whole run (build, static equilibrium,
-solve), solver-loop time, real-time factor (simulated s per wall s) and Newton statistics.
-Targets on the 2-core machine (issues 3 and 4): roll stiffness >= 25x, lumped mass and swing
-arm >= 20x, linkage >= 8x.
+Prints, per registered rung, the best of N runs: wall time of the whole run (build, static
+equilibrium, solve), solver-loop time and real-time factor (simulated s per wall s). The
+targets are the issues' (issue 13: the simple rungs >= 50x, the linkage >= 30x on 2 cores).
 """
 from __future__ import annotations
 
@@ -16,8 +15,6 @@ from fidelity.deck import load_deck
 from fidelity.simulate import DEFAULT_STEP, simulate
 from manoeuvres.step_steer import StepSteer
 from models import rungs
-
-TARGETS = {"roll_stiffness": 25.0, "lumped_mass": 20.0, "swing_arm": 20.0, "linkage": 8.0}
 
 
 def main() -> None:
@@ -36,7 +33,7 @@ def main() -> None:
     manoeuvre = StepSteer(speed_kmh=100.0, handwheel_deg=20.0, end_s=6.0)
     print(f"step steer 20 deg, 100 km/h, 6 s, step {args.step * 1000:g} ms, best of {args.repeat}; "
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
-    print(f"{'rung':<16}{'dof':>5}{'wall s':>9}{'solve s':>9}{'RTF':>8}{'target':>8}")
+    print(f"{'rung':<16}{'dof':>5}{'wall s':>9}{'solve s':>9}{'RTF':>8}")
     for rung in rungs():
         best = None
         for _ in range(args.repeat):
@@ -45,7 +42,7 @@ def main() -> None:
                 best = r
         m = best.meta
         print(f"{rung:<16}{m['dof']:>5}{m['wall_time_s']:>9.3f}{m['solve_time_s']:>9.3f}"
-              f"{m['real_time_factor']:>8.1f}{TARGETS.get(rung, 0):>7.0f}x"
+              f"{m['real_time_factor']:>7.1f}x"
               + ("" if best.ok else f"  FAILED: {m['message']}"))
 
 

@@ -15,10 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from fidelity.constants import G
+from fidelity.quarter_car import run_quarter_car
 from tyres import load_tyre
 from tyres.contact import contact_kinematics
 from tyres.fiala import fiala_point
-from tyres.quarter_car import run_quarter_car
 
 TYRE = load_tyre(Path(__file__).resolve().parents[1] / "tyres" / "data" / "sedan_205_55R16.tir")
 
@@ -35,7 +36,7 @@ def describe(run, speed, brake) -> str:
     if not finite.all() or len(run.time) < 2 or run.time[-1] < 0.99 * 4.0:
         return f"diverged at t = {run.time[finite][-1] if finite.any() else 0:.2f} s"
     if brake:
-        ufz = TYRE.umin * 400 * 9.81
+        ufz = TYRE.umin * 400 * G
         expected = speed / ((ufz - ufz ** 2 / (4 * TYRE.cslip)) / 400)
         if not (run.vx < 0.05).any():
             return (f"does not come to rest in {run.time[-1]:.0f} s (speed {run.vx[-1]:.2f} m/s "
@@ -45,7 +46,7 @@ def describe(run, speed, brake) -> str:
         chatter = np.max(np.abs(run.spin[after])) if after.any() else np.nan
         return (f"stops at {stop:.3f} s (sliding friction predicts {expected:.3f} s), "
                 f"|spin| after stop <= {chatter:.2g} rad/s")
-    rr = TYRE.rolling_resistance * 400 * 9.81 / run.centre_height / (400 + 1 / run.centre_height ** 2)
+    rr = TYRE.rolling_resistance * 400 * G / run.centre_height / (400 + 1 / run.centre_height ** 2)
     decel = (run.vx[0] - run.vx[-1]) / run.time[-1]
     wobble = np.std(np.diff(run.spin[len(run.spin) // 2:]))
     return (f"deceleration {decel:.4f} m/s^2 (rolling resistance predicts {rr:.4f}), "
@@ -58,10 +59,11 @@ def main() -> None:
     args = ((0.0, 0.78, 0.3), (27.0, 0.1, 0.0), (0.0, 90.0, 0.1), (0.0, 1.0, 0.0), 0.316, 0.0)
     print(f"  contact_kinematics         {per_call(lambda: contact_kinematics(*args)):7.2f}")
     from fidelity.deck import load_deck
-    from fidelity.simulate import build, static_equilibrium, start_moving
+    from fidelity.simulate import build, static_equilibrium
+    from models import rungs
     deck = load_deck("sedan")
-    _, mbs, vehicle = build("roll_stiffness", deck)
-    start_moving(mbs, vehicle, static_equilibrium(mbs, vehicle), 27.8)
+    _, mbs, vehicle = build(rungs()[0], deck)      # the simplest rung
+    vehicle.start_rolling(mbs, static_equilibrium(mbs, vehicle), 27.8)
     tyre, wheel = vehicle.tyres["fl"], vehicle.wheels["fl"]
 
     def one_tyre():

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-G = 9.81
+from fidelity.constants import G
 
 
 def understeer_gradient(m: float, a: float, b: float, cf: float, cr: float,

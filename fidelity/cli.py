@@ -1,52 +1,107 @@
-"""`compare-fidelity`: one deck, several rungs, one manoeuvre; and the tyre rig.
+"""`compare-fidelity`: one deck, several rungs, one manoeuvre; and the tyre and K&C rigs.
 
-    compare-fidelity [DECK] [--manoeuvre NAME] [--param KEY=VALUE ...] [--fidelity LIST] [--out DIR]
+    compare-fidelity [run] [DECK] [--manoeuvre NAME] [--param KEY=VALUE ...] [--fidelity LIST] ...
     compare-fidelity tyre [FILE] [--out DIR]
     compare-fidelity kc [DECK] [--fidelity LIST] [--out DIR]
     compare-fidelity regress [--update] [--baselines DIR] [--plots DIR]
 
-Bad input exits with status 2 and one line naming the file or option, the key and what was
-expected. A run that fails numerically is reported (when and why), the other rungs' results
-are still written, and the exit status is 1.
+Each command is an argparse subcommand with a small function; ``run`` is the default, so a
+command line that names none compares the rungs. Bad input exits with status 2 and one line
+naming the file or option, the key and what was expected. A run that fails numerically is
+reported (when and why), the other rungs' results are still written, and the exit status is 1.
+
+Only argparse is imported to build the parsers: ``--help`` costs no numerics.
 """
 from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 from pathlib import Path
 
-SUBCOMMANDS = ("tyre", "kc", "regress")
+PROG = "compare-fidelity"
+
+RUN_EXAMPLES = f"""examples:
+  {PROG}                                   sedan deck, 100 km/h step steer, every rung
+  {PROG} sedan -m step_steer -p handwheel_deg=40 -p speed_kmh=80 -f roll_stiffness,linkage
+  {PROG} my_car.yaml --deck-param body.mass=1650 --road-mu 0.6 --out results/wet
+
+other commands (each has --help):
+  {PROG} tyre [FILE]       tyre rig: Fy(alpha), Fx(kappa), Fy(Fz) of a property file
+  {PROG} kc [DECK]         virtual K&C rig: wheel rate, roll centre, camber, bump steer
+  {PROG} regress           the committed regression baselines, plots in results/plots/
+"""
+
+
+def _wrap(text: str) -> str:
+    """A description wrapped for a terminal (the raw formatter keeps the examples' layout)."""
+    return textwrap.fill(" ".join(text.split()), 88)
+
+
+class UserError(ValueError):
+    """A mistake in what the user asked for: reported as one line, exit status 2."""
+
+
+def _fail(message: str) -> int:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return 2
+
+
+def _progress(quiet: bool = False):
+    return None if quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
+
+
+def _chosen_rungs(text: str, available: list[str]) -> list[str]:
+    """The rungs of a ``--fidelity`` value ('all' or a comma-separated list)."""
+    chosen = list(available) if text == "all" else [f.strip() for f in text.split(",") if f.strip()]
+    for f in chosen:
+        if f not in available:
+            raise UserError(f"--fidelity {f!r}: expected one of {', '.join(available)} or 'all'")
+    if not chosen:
+        raise UserError("--fidelity: expected at least one rung")
+    return chosen
 
 
 def _parse_params(items: list[str]) -> dict:
     params = {}
     for item in items or []:
         if "=" not in item:
-            raise ValueError(f"--param {item!r}: expected KEY=VALUE")
+            raise UserError(f"--param {item!r}: expected KEY=VALUE")
         key, value = item.split("=", 1)
         try:
             params[key.strip()] = float(value)
         except ValueError:
-            raise ValueError(f"--param {key.strip()}: expected a number, got {value!r}") from None
+            raise UserError(f"--param {key.strip()}: expected a number, got {value!r}") from None
     return params
 
 
-def _compare_parser() -> argparse.ArgumentParser:
-    from manoeuvres import CATALOGUE
+def _deck_overrides(items: list[str]) -> dict:
+    import yaml
+
+    overrides = {}
+    for item in items or []:
+        if "=" not in item:
+            raise UserError(f"--deck-param {item!r}: expected KEY.PATH=VALUE")
+        key, value = item.split("=", 1)
+        overrides[key.strip()] = yaml.safe_load(value)
+    return overrides
+
+
+# --------------------------------------------------------------------------- run
+
+def _add_run(sub) -> None:
+    from manoeuvres import names
     from models import rungs
 
-    p = argparse.ArgumentParser(
-        prog="compare-fidelity",
-        description="Build one vehicle deck at several levels of model fidelity, run a "
-                    "manoeuvre on each and report the handling metrics, their deviation from "
-                    "the linkage model, and the cost.",
-        epilog="Other commands: 'compare-fidelity tyre [FILE]' plots a tyre property file's "
-               "characteristics; 'compare-fidelity kc [DECK]' runs the virtual kinematics and "
-               "compliance rig; 'compare-fidelity regress' checks the committed baselines "
-               "(see their --help).")
+    p = sub.add_parser(
+        "run", prog=f"{PROG} [run]", help="compare the rungs on a manoeuvre (the default)",
+        description=_wrap("Build one vehicle deck at several levels of model fidelity, run a "
+                          "manoeuvre on each and report the handling metrics, their deviation from "
+                          "the linkage model, and the cost."),
+        epilog=RUN_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("deck", nargs="?", default="sedan",
                    help="vehicle deck: a YAML file or the name of a shipped deck (default: sedan)")
-    p.add_argument("--manoeuvre", "-m", default="step_steer", choices=sorted(CATALOGUE),
+    p.add_argument("--manoeuvre", "-m", default="step_steer", choices=names(),
                    help="manoeuvre to run (default: step_steer)")
     p.add_argument("--param", "-p", action="append", metavar="KEY=VALUE", default=[],
                    help="manoeuvre parameter, repeatable (e.g. -p speed_kmh=80 -p handwheel_deg=40)")
@@ -60,197 +115,171 @@ def _compare_parser() -> argparse.ArgumentParser:
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
                    help="integration time step (default: 0.005)")
-    p.add_argument("--out", "-o", type=Path, default=None,
+    p.add_argument("--out", "-o", type=Path, default=None, metavar="DIR",
                    help="output folder (default: results/<deck>/<manoeuvre>/)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
-    return p
+    p.set_defaults(func=_run)
 
 
-def _tyre_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="compare-fidelity tyre",
-        description="Tyre test rig: Fy against slip angle and Fx against slip ratio at several "
-                    "loads and road friction levels, and Fy against Fz at fixed slip angles.")
-    p.add_argument("file", nargs="?", default=None,
-                   help="tyre property file (.tir or .yaml); default: the sedan deck's tyre")
-    p.add_argument("--out", "-o", type=Path, default=Path("results") / "tyre",
-                   help="output folder (default: results/tyre/)")
-    return p
-
-
-def _kc_parser() -> argparse.ArgumentParser:
-    from fidelity.kc import RIG_RUNGS
-
-    p = argparse.ArgumentParser(
-        prog="compare-fidelity kc",
-        description="Virtual kinematics and compliance rig: the body held, the wheel pads moved "
-                    "in parallel bump and in roll; writes K&C tables, the rig's figures against "
-                    "the analytic hardpoint kinematics, and plots.")
-    p.add_argument("deck", nargs="?", default="sedan",
-                   help="vehicle deck: a YAML file or a shipped deck's name (default: sedan)")
-    p.add_argument("--fidelity", "-f", default="linkage", metavar="LIST",
-                   help=f"comma-separated rungs or 'all' (of {', '.join(RIG_RUNGS)}; default linkage)")
-    p.add_argument("--out", "-o", type=Path, default=None,
-                   help="output folder (default: results/<deck>/kc/)")
-    return p
-
-
-def _kc(argv) -> int:
-    from fidelity.deck import DeckError, load_deck
-    from fidelity.derive import derive
-    from fidelity.kc import RIG_RUNGS, run_kc, write_kc
-
-    args = _kc_parser().parse_args(argv)
-    try:
-        deck = load_deck(args.deck)
-        derive(deck)
-        chosen = list(RIG_RUNGS) if args.fidelity == "all" else [
-            f.strip() for f in args.fidelity.split(",") if f.strip()]
-        for f in chosen:
-            if f not in RIG_RUNGS:
-                raise ValueError(f"--fidelity {f!r}: expected one of {', '.join(RIG_RUNGS)} or 'all'")
-    except (DeckError, ValueError) as exc:
-        return _fail(str(exc))
-    results = {}
-    for rung in chosen:
-        print(f"K&C rig: {rung} ...", file=sys.stderr, flush=True)
-        results[rung] = run_kc(deck, rung)
-    out = args.out or Path("results") / deck.name / "kc"
-    written = write_kc(deck, results, out)
-    from fidelity.kc import analytic_summary
-    keys = ("wheel_rate_N_per_m", "motion_ratio", "roll_stiffness_Nm_per_rad",
-            "roll_centre_height_m", "camber_gain_deg_per_m", "bump_steer_deg_per_m",
-            "camber_to_ground_in_2deg_roll_deg", "lateral_compliance_steer_deg_per_kN",
-            "lateral_compliance_camber_deg_per_kN", "lateral_compliance_mm_per_kN")
-    for axle in ("front", "rear"):
-        analytic = analytic_summary(deck, axle)
-        title = f"{deck.name}, {axle} axle"
-        print(f"\n{title:<36}" + "".join(f"{r:>16}" for r in chosen) + f"{'analytic':>16}")
-        for k in keys:
-            values = [results[r][axle].summary.get(k, float("nan")) for r in chosen]
-            values.append(analytic.get(k, float("nan")))
-            # Round-off of exact zeros (no camber change on the lumped mass) prints as 0.
-            print(f"{k:<36}" + "".join(f"{(0.0 if abs(v) < 1e-6 else v):>16.4g}" for v in values))
-    print(f"\nwrote {len(written)} files to {out}/")
-    return 0
-
-
-def _regress(argv) -> int:
-    from fidelity.regression import CASES, run_regression
-
-    p = argparse.ArgumentParser(
-        prog="compare-fidelity regress",
-        description="Run the regression cases on every rung, compare metrics and channels with "
-                    f"the committed baselines ({', '.join(c[0] for c in CASES)}) and plot the "
-                    "current runs over them. Exit status 1 on a regression.")
-    p.add_argument("--update", action="store_true",
-                   help="write the current numbers as the new baselines")
-    p.add_argument("--baselines", type=Path, default=Path("results") / "baselines",
-                   help="baseline folder (default: results/baselines/)")
-    p.add_argument("--plots", type=Path, default=Path("results") / "plots",
-                   help="plot folder (default: results/plots/)")
-    args = p.parse_args(argv)
-    progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
-    cases = run_regression(args.baselines, args.plots, update=args.update, progress=progress)
-    failed = False
-    for case in cases:
-        if case.problems:
-            failed = True
-            print(f"{case.name}: REGRESSION")
-            for line in case.problems:
-                print(f"  {line}")
-        else:
-            print(f"{case.name}: {'baseline written' if args.update else 'matches the baseline'}")
-    print(f"plots in {args.plots}/")
-    return 1 if failed else 0
-
-
-def _fail(message: str) -> int:
-    print(f"compare-fidelity: error: {message}", file=sys.stderr)
-    return 2
-
-
-def main(argv: list[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "tyre":
-        return _tyre(argv[1:])
-    if argv and argv[0] == "kc":
-        return _kc(argv[1:])
-    if argv and argv[0] == "regress":
-        return _regress(argv[1:])
-    return _compare(argv)
-
-
-def _tyre(argv) -> int:
-    from tyres import TyreFileError, load_tyre
-    from tyres.rig import run_rig
-
-    args = _tyre_parser().parse_args(argv)
-    if args.file is None:
-        from fidelity.deck import DeckError, load_deck
-        try:
-            path = load_deck("sedan").tyre_file
-        except DeckError as exc:
-            return _fail(str(exc))
-    else:
-        path = Path(args.file)
-    try:
-        tyre = load_tyre(path)
-    except TyreFileError as exc:
-        return _fail(str(exc))
-    written = run_rig(tyre, path.stem, args.out)
-    for f in written:
-        print(f)
-    return 0
-
-
-def _compare(argv) -> int:
+def _run(args) -> int:
     from fidelity.compare import format_table, run_comparison, write_outputs
     from fidelity.deck import DeckError, load_deck
     from fidelity.derive import derive
-    from fidelity.simulate import DEFAULT_STEP
+    from fidelity.solver import DEFAULT_STEP
     from manoeuvres import make
     from models import rungs
 
-    args = _compare_parser().parse_args(argv)
     try:
-        deck_overrides = {}
-        for item in args.deck_param:
-            if "=" not in item:
-                raise ValueError(f"--deck-param {item!r}: expected KEY.PATH=VALUE")
-            key, value = item.split("=", 1)
-            import yaml
-            deck_overrides[key.strip()] = yaml.safe_load(value)
-        deck = load_deck(args.deck, deck_overrides)
+        deck = load_deck(args.deck, _deck_overrides(args.deck_param))
         derive(deck)       # the hardpoints must make a working linkage before anything runs
         manoeuvre = make(args.manoeuvre, _parse_params(args.param))
-        available = rungs()
-        chosen = available if args.fidelity == "all" else [f.strip() for f in args.fidelity.split(",") if f.strip()]
-        for f in chosen:
-            if f not in available:
-                raise ValueError(f"--fidelity {f!r}: expected one of {', '.join(available)} or 'all'")
-        if not chosen:
-            raise ValueError("--fidelity: expected at least one rung")
+        chosen = _chosen_rungs(args.fidelity, rungs())
         if not 0.0 < args.road_mu <= 2.0:
-            raise ValueError(f"--road-mu {args.road_mu}: expected 0 < mu <= 2")
+            raise UserError(f"--road-mu {args.road_mu}: expected 0 < mu <= 2")
         step = DEFAULT_STEP if args.step is None else args.step
         if not 0.0 < step <= 0.02:
-            raise ValueError(f"--step {step}: expected 0 < step <= 0.02 s")
+            raise UserError(f"--step {step}: expected 0 < step <= 0.02 s")
     except (DeckError, ValueError) as exc:
         return _fail(str(exc))
 
-    out = args.out or Path("results") / deck.name / manoeuvre.name
-    progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
     from tyres.contact import FlatRoad
-    comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=progress,
+
+    out = args.out or Path("results") / deck.name / manoeuvre.name
+    comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=_progress(args.quiet),
                           road=FlatRoad(mu_scale=args.road_mu), transient_tyres=args.transient_tyres)
     written = write_outputs(comp, out)
     print(format_table(comp))
     print(f"\nwrote {len(written)} files to {out}/")
     for rung in comp.failed:
-        print(f"compare-fidelity: {rung} failed: {comp.metrics[rung].get('message')}",
-              file=sys.stderr)
+        print(f"{PROG}: {rung} failed: {comp.metrics[rung].get('message')}", file=sys.stderr)
     return 1 if comp.failed else 0
+
+
+# --------------------------------------------------------------------------- tyre
+
+def _add_tyre(sub) -> None:
+    p = sub.add_parser(
+        "tyre", prog=f"{PROG} tyre", help="tyre rig: the characteristics of a property file",
+        description=_wrap("Tyre test rig: Fy against slip angle and Fx against slip ratio at several "
+                          "loads and road friction levels, and Fy against Fz at fixed slip angles."),
+        epilog=f"example:\n  {PROG} tyre tyres/data/sedan_205_55R16.tir --out results/tyre",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", nargs="?", default=None,
+                   help="tyre property file (.tir or .yaml); default: the sedan deck's tyre")
+    p.add_argument("--out", "-o", type=Path, default=Path("results") / "tyre", metavar="DIR",
+                   help="output folder (default: results/tyre/)")
+    p.set_defaults(func=_tyre)
+
+
+def _tyre(args) -> int:
+    from fidelity.deck import DeckError, load_deck
+    from fidelity.tyre_report import write_tyre_report
+    from tyres import TyreFileError, load_tyre
+
+    try:
+        path = load_deck("sedan").tyre_file if args.file is None else Path(args.file)
+        tyre = load_tyre(path)
+    except (DeckError, TyreFileError) as exc:
+        return _fail(str(exc))
+    for f in write_tyre_report(tyre, path.stem, args.out):
+        print(f)
+    return 0
+
+
+# --------------------------------------------------------------------------- kc
+
+def _add_kc(sub) -> None:
+    p = sub.add_parser(
+        "kc", prog=f"{PROG} kc", help="virtual kinematics and compliance rig",
+        description=_wrap("Virtual kinematics and compliance rig: the body held, the wheel pads moved "
+                          "in parallel bump and in roll; writes K&C tables, the rig's figures against "
+                          "the analytic hardpoint kinematics, and plots."),
+        epilog=f"examples:\n  {PROG} kc\n  {PROG} kc my_car.yaml -f all --out results/kc",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("deck", nargs="?", default="sedan",
+                   help="vehicle deck: a YAML file or a shipped deck's name (default: sedan)")
+    p.add_argument("--fidelity", "-f", default="linkage", metavar="LIST",
+                   help="comma-separated rungs or 'all' (those whose wheels move on their own; "
+                        "default linkage)")
+    p.add_argument("--out", "-o", type=Path, default=None, metavar="DIR",
+                   help="output folder (default: results/<deck>/kc/)")
+    p.set_defaults(func=_kc)
+
+
+def _kc(args) -> int:
+    from fidelity.deck import DeckError, load_deck
+    from fidelity.derive import derive
+    from fidelity.kc import Rig, format_kc_table, rig_rungs, run_kc, write_kc
+
+    try:
+        deck = load_deck(args.deck)
+        derived = derive(deck)
+        chosen = _chosen_rungs(args.fidelity, rig_rungs(deck, derived))
+        rigs = {rung: Rig(deck, rung, derived) for rung in chosen}
+    except (DeckError, ValueError) as exc:
+        return _fail(str(exc))
+    results = {}
+    for rung, rig in rigs.items():
+        print(f"K&C rig: {rung} ...", file=sys.stderr, flush=True)
+        results[rung] = run_kc(deck, derived=derived, rig=rig)
+    out = args.out or Path("results") / deck.name / "kc"
+    written = write_kc(deck, derived, results, out)
+    print(format_kc_table(deck, derived, results))
+    print(f"\nwrote {len(written)} files to {out}/")
+    return 0
+
+
+# --------------------------------------------------------------------------- regress
+
+def _add_regress(sub) -> None:
+    p = sub.add_parser(
+        "regress", prog=f"{PROG} regress", help="runs against the committed baselines",
+        description=_wrap("Run the regression cases on every rung, compare metrics and channels with "
+                          "the committed baselines (fidelity/regression.py lists the cases) and plot "
+                          "the current runs over them. Exit status 1 on a regression."),
+        epilog=f"examples:\n  {PROG} regress\n  {PROG} regress --update    "
+               "# accept the current numbers",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--update", action="store_true",
+                   help="write the current numbers as the new baselines")
+    p.add_argument("--baselines", type=Path, default=Path("results") / "baselines", metavar="DIR",
+                   help="baseline folder (default: results/baselines/)")
+    p.add_argument("--plots", type=Path, default=Path("results") / "plots", metavar="DIR",
+                   help="plot folder (default: results/plots/)")
+    p.set_defaults(func=_regress)
+
+
+def _regress(args) -> int:
+    from fidelity.regression import format_cases, run_regression
+
+    cases = run_regression(args.baselines, args.plots, update=args.update, progress=_progress())
+    print(format_cases(cases, args.update))
+    print(f"plots in {args.plots}/")
+    return 1 if any(case.problems for case in cases) else 0
+
+
+# --------------------------------------------------------------------------- main
+
+COMMANDS = {"run": _add_run, "tyre": _add_tyre, "kc": _add_kc, "regress": _add_regress}
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command-line parser: one subcommand per entry of `COMMANDS`."""
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0],
+                                epilog=RUN_EXAMPLES,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(title="commands", metavar="COMMAND")
+    for add in COMMANDS.values():
+        add(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in COMMANDS:
+        argv.insert(0, "run")      # no command named: compare the rungs
+    args = parser().parse_args(argv)
+    return args.func(args)
 
 
 if __name__ == "__main__":

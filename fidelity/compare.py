@@ -13,13 +13,11 @@ from pathlib import Path
 from typing import Callable
 
 from fidelity.deck import Deck
-from fidelity.derive import derive
+from fidelity.derive import Derived, derive
 from fidelity.io import write_json
 from fidelity.results import Result
 from fidelity.simulate import DEFAULT_STEP, simulate
 from models import rungs as registered_rungs
-
-REFERENCE = "linkage"
 
 
 @dataclass
@@ -27,6 +25,7 @@ class Comparison:
     """Results of one manoeuvre on several rungs."""
 
     deck: Deck
+    derived: Derived
     manoeuvre: object
     results: dict = field(default_factory=dict)     # rung -> Result
     metrics: dict = field(default_factory=dict)     # rung -> {metric: value}
@@ -65,16 +64,20 @@ def _is_number(v) -> bool:
 def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAULT_STEP,
                    progress: Callable[[str], None] | None = None, road=None,
                    transient_tyres: bool = False) -> Comparison:
-    """Simulate `manoeuvre` on each of `rungs`; a rung that fails leaves the others running."""
-    comp = Comparison(deck=deck, manoeuvre=manoeuvre)
+    """Simulate `manoeuvre` on each of `rungs`; a rung that fails leaves the others running.
+
+    The reference the others are compared with is the most detailed rung that ran (the last of
+    `models.rungs` among them: the linkage).
+    """
     derived = derive(deck)
+    comp = Comparison(deck=deck, derived=derived, manoeuvre=manoeuvre)
     for i, rung in enumerate(rungs, start=1):
         if progress:
             progress(f"[{i}/{len(rungs)}] {rung}: {manoeuvre.name}, {manoeuvre.end_time:g} s simulated ...")
         t0 = time.perf_counter()
         try:
             result = simulate(deck, rung, manoeuvre, step=step, road=road,
-                              transient_tyres=transient_tyres)
+                              transient_tyres=transient_tyres, derived=derived)
         except Exception as exc:   # a builder or solver fault must not lose the other rungs
             result = Result({}, {"rung": rung, "status": "failed",
                                  "message": f"{type(exc).__name__}: {exc}",
@@ -101,9 +104,7 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
                      f"({values['real_time_factor']:.1f}x real time)")
     ok = [r for r in rungs if comp.results[r].ok]
     order = registered_rungs()
-    if REFERENCE in ok:
-        comp.reference = REFERENCE
-    elif ok:
+    if ok:
         comp.reference = max(ok, key=lambda r: order.index(r) if r in order else -1)
     return comp
 
@@ -122,7 +123,7 @@ def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
     written.append(write_json(out_dir / "metrics.json", comp.metrics))
     written.append(write_json(out_dir / "deviation.json",
                                {"reference": comp.reference, "percent": comp.deviations()}))
-    derived = derive(comp.deck).as_dict()
+    derived = comp.derived.as_dict()
     derived["deck_file"] = str(comp.deck.source)
     derived["tyre_file"] = str(comp.deck.tyre_file)
     derived["dof"] = {r: res.meta.get("dof") for r, res in comp.results.items()}

@@ -20,6 +20,7 @@ import yaml
 from tyres import FialaParameters, TyreFileError, load_tyre
 
 DECK_VERSION = 1
+WHEELS = ("fl", "fr", "rl", "rr")      # front left, front right, rear left, rear right
 HARDPOINTS = ("lca_front", "lca_rear", "lca_outer", "uca_front", "uca_rear", "uca_outer",
               "tierod_inner", "tierod_outer", "spring_lower", "spring_upper", "wheel_centre")
 OVERRIDABLE = ("wheel_rate_front", "wheel_rate_rear", "roll_stiffness_front",

@@ -12,10 +12,13 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from fidelity.deck import Deck, DeckError
-from fidelity.kinematics import DoubleWishbone, roll_centre_height, steer_per_rack
+from fidelity.analytic import understeer_gradient
+from fidelity.constants import G
+from fidelity.deck import WHEELS, Deck, DeckError
+from fidelity.kinematics import (DoubleWishbone, roll_centre_height, steer_per_rack,
+                                 travel_per_lower_angle)
 
-G = 9.81
+DRIVEN = {"front": ("fl", "fr"), "rear": ("rl", "rr"), "all": WHEELS}
 
 
 @dataclass(frozen=True)
@@ -37,7 +40,10 @@ class AxleDerived:
     spring_force_static: float     # [N] spring compression force at design
     wheel_preload: float           # [N] spring force at the wheel at design, per wheel
     spring_length_design: float    # [m]
+    spring_free_length: float      # [m] coil-over: the deck's, or the one that holds the design position
     unsprung_mass: float           # [kg] per corner
+    swing_arm_reach: float         # [m] lateral distance from the wheel centre to the instant centre
+    lower_arm_lever: float         # [m/rad] wheel travel per lower-arm angle, left wheel (the right is -)
 
 
 @dataclass(frozen=True)
@@ -60,6 +66,17 @@ class Derived:
         Body with its ballast [kg], [m], [kg m^2] about sprung_cg.
     static_loads : dict
         Tyre loads at rest per wheel (fl, fr, rl, rr) [N].
+    wheel_preloads : dict
+        Per wheel, the suspension force at the wheel in the design position [N]: what holds the
+        body up (the static load less the corner's weight), or what the deck's spring free
+        length gives.
+    spin_inertia : dict
+        Per wheel, wheel and tyre spin inertia plus its share of the transmission's [kg m^2]
+        (an open differential shares the transmission between the driven wheels).
+    driven_wheels : tuple of str
+        The wheels the driveline drives.
+    brake_capacity : dict
+        Brake torque per wheel at full pedal [N m].
     understeer_gradient : float
         Bicycle-model K = (m / L) (b / Cf - a / Cr) [rad per m/s^2].
     """
@@ -74,10 +91,15 @@ class Derived:
     sprung_cg: np.ndarray
     sprung_inertia: np.ndarray
     static_loads: dict
+    wheel_preloads: dict
+    spin_inertia: dict
+    driven_wheels: tuple
+    brake_capacity: dict
     understeer_gradient: float
     front: AxleDerived
     rear: AxleDerived
     linkage_steering_ratio: float   # hand wheel / road wheel of the linkage (rack gain, arms)
+    rack_direction: float           # +1 when rack travel to the left (+y) steers left, else -1
 
     def axle(self, name: str) -> AxleDerived:
         return self.front if name == "front" else self.rear
@@ -114,6 +136,11 @@ class Derived:
         }
 
 
+def axle_of(wheel: str) -> str:
+    """``front`` or ``rear``: the axle of wheel `wheel` (fl, fr, rl, rr)."""
+    return "front" if wheel[0] == "f" else "rear"
+
+
 def derive(deck: Deck) -> Derived:
     """Everything the simpler rungs need, from the deck (overrides applied)."""
     sprung_mass, sprung_cg, sprung_inertia = _sprung(deck)
@@ -143,14 +170,32 @@ def derive(deck: Deck) -> Derived:
         loads[f"{name}r"] = axle_load - left
     front = _axle(deck, "front", 0.5 * (loads["fl"] + loads["fr"]))
     rear = _axle(deck, "rear", 0.5 * (loads["rl"] + loads["rr"]))
-    K = total / L * (b / front.cornering_stiffness - a / rear.cornering_stiffness)
+    K = understeer_gradient(total, a, b, front.cornering_stiffness, rear.cornering_stiffness)
     linkage = DoubleWishbone(deck.front.hardpoints, deck.front.static_camber_deg,
                              deck.front.static_toe_deg)
-    ratio = 1.0 / abs(deck.rack_gain * steer_per_rack(linkage))
+    steer_per_rack_travel = steer_per_rack(linkage)
+    ratio = 1.0 / abs(deck.rack_gain * steer_per_rack_travel)
+    driven = DRIVEN[deck.driven_axle]
+    preloads, spin = {}, {}
+    for name in WHEELS:
+        axle = deck.axle(axle_of(name))
+        preloads[name] = (loads[name] - axle.unsprung_mass * G if axle.spring_free_length is None
+                          else (front if name[0] == "f" else rear).wheel_preload)
+        # An open differential shares the transmission's inertia between the driven wheels.
+        share = 0.0
+        if deck.differential == "open" and name in driven:
+            share = deck.transmission_inertia / len(driven)
+        spin[name] = axle.wheel_spin_inertia + share
+    brake_front = 0.5 * deck.brake_torque_per_pedal * deck.brake_front_fraction
+    brake_rear = 0.5 * deck.brake_torque_per_pedal * (1.0 - deck.brake_front_fraction)
     return Derived(total_mass=total, cg=cg, a=a, b=b, izz=izz, dynamic_index=izz / (total * a * b),
                    sprung_mass=sprung_mass, sprung_cg=sprung_cg, sprung_inertia=sprung_inertia,
-                   static_loads=loads, understeer_gradient=K, front=front, rear=rear,
-                   linkage_steering_ratio=ratio)
+                   static_loads=loads, wheel_preloads=preloads, spin_inertia=spin,
+                   driven_wheels=driven,
+                   brake_capacity={"fl": brake_front, "fr": brake_front, "rl": brake_rear,
+                                   "rr": brake_rear},
+                   understeer_gradient=K, front=front, rear=rear, linkage_steering_ratio=ratio,
+                   rack_direction=float(np.sign(steer_per_rack_travel)))
 
 
 def _sprung(deck: Deck):
@@ -198,11 +243,18 @@ def _axle(deck: Deck, name: str, static_load: float) -> AxleDerived:
     if axle.spring_free_length is not None:
         # The deck's free length decides the preload; the car then settles off design height.
         spring_force = axle.spring_rate * (axle.spring_free_length - design["spring_length"])
+    hp = axle.hardpoints
+    spring_length = float(np.linalg.norm(hp["spring_upper"] - hp["spring_lower"]))
+    free_length = (axle.spring_free_length if axle.spring_free_length is not None
+                   else spring_length + spring_force / axle.spring_rate)
+    ic = tuple(rates["instant_centre"])
     return AxleDerived(track=t, motion_ratio=mr, wheel_rate=wheel_rate, damping_at_wheel=damping,
                        roll_stiffness=roll_stiffness, roll_damping=0.5 * damping * t ** 2,
-                       roll_centre_height=rc, instant_centre=tuple(rates["instant_centre"]),
+                       roll_centre_height=rc, instant_centre=ic,
                        camber_gain=rates["camber_gain"], bump_steer=rates["bump_steer"],
                        cornering_stiffness=ca, static_wheel_load=static_load,
                        spring_force_static=spring_force, wheel_preload=spring_force * mr,
                        spring_length_design=design["spring_length"],
-                       unsprung_mass=axle.unsprung_mass)
+                       spring_free_length=free_length, unsprung_mass=axle.unsprung_mass,
+                       swing_arm_reach=abs(axle.half_track - ic[0]),
+                       lower_arm_lever=travel_per_lower_angle(DoubleWishbone(hp)))

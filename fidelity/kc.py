@@ -15,19 +15,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-import exudyn as exu
-from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric, VObjectJointGeneric
-
 from fidelity.deck import Deck
-from fidelity.derive import derive
-from models import builder
-from tyres.contact import contact_kinematics
+from fidelity.derive import Derived, derive
+from fidelity.solver import new_system, solve_static, static_settings
+from fidelity.vehicle import BuildOptions
+from models import builder, rungs
+from tyres.contact import FlatRoad, contact_kinematics
 
-_OUT = exu.OutputVariableType
 PAD_STIFFNESS = 1e8        # [N/m]: wheel-centre height follows the pad to 0.1 mm at 10 kN
 BUMP = np.linspace(-0.05, 0.05, 21)          # [m] wheel travel, parallel
 ROLL_DEG = np.linspace(-3.0, 3.0, 13)        # [deg] body roll seen from the wheels
-RIG_RUNGS = ("lumped_mass", "swing_arm", "linkage")
+# Residuals are forces: 1e-4 N is far below anything measured, and reachable with stiff
+# bushings (1e9 N/m) in the system too.
+SETTINGS = dict(relative_tolerance=1e-9, absolute_tolerance=1e-4)
+
+
+class RigError(ValueError):
+    """A rung the rig cannot test (its wheels do not move on their own)."""
 
 
 @dataclass
@@ -41,35 +45,30 @@ class AxleKC:
     summary: dict = field(default_factory=dict)  # derived figures
 
 
-class _Rig:
-    def __init__(self, deck: Deck, rung: str):
+class Rig:
+    """A rung of `deck` on the rig: body clamped, each wheel on a stiff vertical pad.
+
+    Raises
+    ------
+    RigError
+        When the rung's wheels have no travel of their own (the roll-stiffness rung).
+    """
+
+    def __init__(self, deck: Deck, rung: str, derived: Derived | None = None):
         self.deck = deck
-        self.SC = exu.SystemContainer()
-        mbs = self.mbs = self.SC.AddSystem()
-        self.vehicle = builder(rung)(mbs, deck)
-        oGround = mbs.CreateGround()
-        cg = mbs.GetNodeOutput(mbs.GetObject(self.vehicle.bChassis)["nodeNumber"], _OUT.Position,
-                               configuration=exu.ConfigurationType.Reference)
-        mG = mbs.AddMarker(MarkerBodyRigid(bodyNumber=oGround, localPosition=list(cg)))
-        mB = mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.vehicle.bChassis))
-        mbs.AddObject(ObjectJointGeneric(markerNumbers=[mG, mB], constrainedAxes=[1] * 6,
-                                         visualization=VObjectJointGeneric(show=False)))
+        self.rung = rung
+        self.SC, mbs = new_system()
+        self.mbs = mbs
+        self.vehicle = builder(rung)(mbs, deck, derived or derive(deck), FlatRoad(), BuildOptions())
+        if not self.vehicle.wheel_travel:
+            raise RigError(f"the K&C rig needs wheel travel: expected one of "
+                           f"{', '.join(rig_rungs(deck, derived))}, got {rung!r}")
+        self.vehicle.clamp_body(mbs)
         mbs.Assemble()
         for name, tyre in self.vehicle.tyres.items():
             self.vehicle.wheels[name].hold_spin(mbs, 1e3)
-            mbs.SetObjectParameter(tyre.oRadial, "stiffness", [0.0, 0.0, PAD_STIFFNESS])
-            mbs.SetObjectParameter(tyre.oRadial, "damping", [0.0, 0.0, 0.0])
-        self.design = {name: np.array(t.wheel.design_centre) for name, t in self.vehicle.tyres.items()}
-        self.settings = exu.SimulationSettings()
-        ss = self.settings
-        ss.staticSolver.verboseMode = 0
-        # Residuals are forces: 1e-4 N is far below anything measured, and reachable with
-        # stiff bushings (1e9 N/m) in the system too.
-        ss.staticSolver.newton.relativeTolerance = 1e-9
-        ss.staticSolver.newton.absoluteTolerance = 1e-4
-        ss.staticSolver.newton.maxIterations = 50
-        ss.staticSolver.useLoadFactor = False
-        ss.solution.file.write = False
+            tyre.stand_on_pad(mbs, PAD_STIFFNESS)
+        self.settings = static_settings(**SETTINGS)
 
     def solve(self, travel: dict, lateral: dict | None = None) -> dict:
         """Static state with each wheel centre `travel[name]` [m] above design.
@@ -77,46 +76,56 @@ class _Rig:
         `lateral[name]` [N] pushes that wheel's contact patch sideways (+y), as a cornering
         force would (applied at the wheel centre with its moment about the patch).
         """
+        import exudyn as exu
+
         mbs = self.mbs
         for name, tyre in self.vehicle.tyres.items():
-            z = self.design[name][2] + travel.get(name, 0.0) - tyre._road_z
-            mbs.SetObjectParameter(tyre.oRadial, "offset", [0.0, 0.0, z])
+            tyre.set_pad(mbs, travel.get(name, 0.0))
             wheel = tyre.wheel
             wheel.begin_step()
             fy = (lateral or {}).get(name, 0.0)
-            radius = self.design[name][2] - tyre._road_z
+            radius = wheel.design_centre[2] - tyre.road_height
             wheel.force[1] = fy
             wheel.torque[0] = radius * fy      # (P - C) x F with P - C = (0, 0, -radius)
             wheel.apply(mbs)
-        if not mbs.SolveStatic(self.settings):
-            raise RuntimeError(f"K&C rig: static solve failed at travel {travel}")
+        solve_static(mbs, self.settings, what=f"K&C rig: static solve at travel {travel}")
         coords = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
         mbs.systemData.SetODE2Coordinates(coords, configuration=exu.ConfigurationType.Initial)
         out = {}
-        coils = self.vehicle.items.get("coil_overs", {})
+        lengths = self.vehicle.spring_lengths(mbs)
+        states = self.vehicle.wheel_states(mbs)
         for name, tyre in self.vehicle.tyres.items():
-            wheel = tyre.wheel
-            centre, _, _, s, _ = wheel.read(mbs)
-            force = mbs.GetObjectOutput(tyre.oRadial, _OUT.Force)
+            centre, s = states[name].centre, states[name].spin_axis
+            design = tyre.wheel.design_centre
             state = contact_kinematics(centre, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), s,
-                                       tyre.params.unloaded_radius, tyre._road_z)
+                                       tyre.params.unloaded_radius, tyre.road_height)
             # The contact patch as a point of the wheel (the pad moves with it): at the design
             # loaded radius down the wheel plane.
             down = (s[2] * s[0], s[2] * s[1], s[2] * s[2] - 1.0)
             norm = math.sqrt(down[0] ** 2 + down[1] ** 2 + down[2] ** 2)
-            radius = self.design[name][2] - tyre._road_z
+            radius = design[2] - tyre.road_height
             patch_y = centre[1] + down[1] / norm * radius
             side = 1.0 if name[1] == "l" else -1.0
             out[name] = {
-                "z": centre[2] - self.design[name][2],
-                "load": -float(force[2]),
+                "z": centre[2] - design[2],
+                "load": tyre.pad_load(mbs),
                 "camber": side * state.inclination,
                 "toe": -side * math.atan2(-s[0], s[1]),      # toe-in positive
                 "contact_y": patch_y,
-                "spring_length": (float(mbs.GetObjectOutput(coils[name], _OUT.Distance))
-                                  if name in coils else math.nan),
+                "spring_length": lengths[name],
             }
         return out
+
+
+def rig_rungs(deck: Deck, derived: Derived | None = None) -> list[str]:
+    """The registered rungs whose wheels move on their own, simplest first (built to find out)."""
+    derived = derived or derive(deck)
+    out = []
+    for rung in rungs():
+        SC, mbs = new_system()
+        if builder(rung)(mbs, deck, derived, FlatRoad(), BuildOptions()).wheel_travel:
+            out.append(rung)
+    return out
 
 
 def _slope(x, y, nominal, half_width):
@@ -125,19 +134,18 @@ def _slope(x, y, nominal, half_width):
     return float(np.polyfit(x[mask], y[mask], 1)[0])
 
 
-def run_kc(deck: Deck, rung: str = "linkage") -> dict:
-    """Run the rig on `rung`; returns {axle: AxleKC} for front and rear.
+def run_kc(deck: Deck, rung: str = "linkage", derived: Derived | None = None,
+           rig: Rig | None = None) -> dict:
+    """Run the rig on `rung` (or on a `rig` built already); returns {axle: AxleKC}.
 
     Raises
     ------
-    ValueError
-        For the roll-stiffness rung, whose wheels have no travel of their own.
+    RigError
+        For a rung whose wheels have no travel of their own (the roll-stiffness rung).
     """
-    if rung not in RIG_RUNGS:
-        raise ValueError(f"the K&C rig needs wheel travel: expected one of {', '.join(RIG_RUNGS)}, "
-                         f"got {rung!r}")
-    rig = _Rig(deck, rung)
-    d = derive(deck)
+    d = derived or derive(deck)
+    rig = rig or Rig(deck, rung, d)
+    rung = rig.rung
     results = {}
     for axle in ("front", "rear"):
         tag = axle[0]
@@ -191,9 +199,9 @@ def run_kc(deck: Deck, rung: str = "linkage") -> dict:
     return results
 
 
-def analytic_summary(deck: Deck, axle: str) -> dict:
+def analytic_summary(derived: Derived, axle: str) -> dict:
     """The same figures from `fidelity.derive` (the hardpoint kinematics), for comparison."""
-    a = derive(deck).as_dict()[axle]
+    a = derived.as_dict()[axle]
     return {"wheel_rate_N_per_m": a["wheel_rate_N_per_m"],
             "camber_gain_deg_per_m": a["camber_gain_deg_per_m"],
             "bump_steer_deg_per_m": a["bump_steer_deg_per_m"],
@@ -202,7 +210,7 @@ def analytic_summary(deck: Deck, axle: str) -> dict:
             "roll_stiffness_Nm_per_rad": a["roll_stiffness_Nm_per_rad"]}
 
 
-def write_kc(deck: Deck, results: dict, out_dir) -> list:
+def write_kc(deck: Deck, derived: Derived, results: dict, out_dir) -> list:
     """K&C tables (CSV), rig-against-analytic summary (JSON) and curves (PNG) into `out_dir`.
 
     Parameters
@@ -221,7 +229,7 @@ def write_kc(deck: Deck, results: dict, out_dir) -> list:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    summary = {"analytic": {axle: analytic_summary(deck, axle) for axle in ("front", "rear")}}
+    summary = {"analytic": {axle: analytic_summary(derived, axle) for axle in ("front", "rear")}}
     for rung, axles in results.items():
         summary[rung] = {}
         for axle, kc in axles.items():
@@ -260,3 +268,26 @@ def write_kc(deck: Deck, results: dict, out_dir) -> list:
     tmp.replace(png)
     written.append(png)
     return written
+
+
+TABLE_KEYS = ("wheel_rate_N_per_m", "motion_ratio", "roll_stiffness_Nm_per_rad",
+              "roll_centre_height_m", "camber_gain_deg_per_m", "bump_steer_deg_per_m",
+              "camber_to_ground_in_2deg_roll_deg", "lateral_compliance_steer_deg_per_kN",
+              "lateral_compliance_camber_deg_per_kN", "lateral_compliance_mm_per_kN")
+
+
+def format_kc_table(deck: Deck, derived: Derived, results: dict) -> str:
+    """The terminal table: per axle, each figure by rung and from the analytic kinematics."""
+    chosen = list(results)
+    lines = []
+    for axle in ("front", "rear"):
+        analytic = analytic_summary(derived, axle)
+        title = f"{deck.name}, {axle} axle"
+        lines.append("")
+        lines.append(f"{title:<36}" + "".join(f"{r:>16}" for r in chosen) + f"{'analytic':>16}")
+        for k in TABLE_KEYS:
+            values = [results[r][axle].summary.get(k, float("nan")) for r in chosen]
+            values.append(analytic.get(k, float("nan")))
+            # Round-off of exact zeros (no camber change on the lumped mass) prints as 0.
+            lines.append(f"{k:<36}" + "".join(f"{(0.0 if abs(v) < 1e-6 else v):>16.4g}" for v in values))
+    return "\n".join(lines)

@@ -4,11 +4,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from fidelity.constants import G
+
 # (channel, axis label, scale to display units)
 PANELS = (
     ("handwheel", "hand wheel [deg]", math.degrees(1.0)),
     ("yaw_rate", "yaw rate [deg/s]", math.degrees(1.0)),
-    ("ay", "lateral acc. [g]", 1.0 / 9.81),
+    ("ay", "lateral acc. [g]", 1.0 / G),
     ("roll", "roll [deg]", math.degrees(1.0)),
     ("sideslip", "sideslip [deg]", math.degrees(1.0)),
     ("vx", "speed [km/h]", 3.6),

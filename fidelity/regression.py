@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from fidelity.compare import COST_KEYS, run_comparison
+from fidelity.constants import G
 from fidelity.deck import load_deck
 from manoeuvres import make
 from models import rungs
@@ -101,7 +102,7 @@ def plot_case(current: dict, baseline: dict | None, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    scale = {"yaw_rate": (math.degrees(1), "yaw rate [deg/s]"), "ay": (1 / 9.81, "ay [g]"),
+    scale = {"yaw_rate": (math.degrees(1), "yaw rate [deg/s]"), "ay": (1 / G, "ay [g]"),
              "roll": (math.degrees(1), "roll [deg]"), "sideslip": (math.degrees(1), "sideslip [deg]"),
              "vx": (3.6, "speed [km/h]"), "fz_fl": (1e-3, "Fz front left [kN]"),
              "fz_rr": (1e-3, "Fz rear right [kN]")}
@@ -152,6 +153,18 @@ def run_regression(baselines: Path, plots: Path, update: bool = False, progress=
         plot_case(current, None if update else baseline, plots / f"{name}.png")
         out.append(CaseResult(name, current, baseline, problems))
     return out
+
+
+def format_cases(cases: list[CaseResult], updated: bool = False) -> str:
+    """One line per case (and one per difference on a regression), for the terminal."""
+    lines = []
+    for case in cases:
+        if case.problems:
+            lines.append(f"{case.name}: REGRESSION")
+            lines.extend(f"  {line}" for line in case.problems)
+        else:
+            lines.append(f"{case.name}: {'baseline written' if updated else 'matches the baseline'}")
+    return "\n".join(lines)
 
 
 def _write_baseline(path: Path, case: dict) -> None:

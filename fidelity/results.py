@@ -6,13 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fidelity.channels import CHANNELS
 from fidelity.io import write_columns
-from fidelity.vehicle import WHEELS
-
-CHANNELS = (["time", "x", "y", "yaw", "vx", "vy", "yaw_rate", "ax", "ay", "roll", "pitch",
-             "sideslip", "handwheel", "steer_fl", "steer_fr"]
-            + [f"{q}_{w}" for q in ("fz", "fy", "fx", "alpha", "kappa", "camber") for w in WHEELS]
-            + ["drive_torque", "brake_pedal"])
 
 
 @dataclass

@@ -1,15 +1,57 @@
-"""The `Vehicle` handle: the contract between the rungs (builders) and the runner and driver.
+"""The contract between the rungs and everything that runs them.
 
-Every builder returns one, whatever it modelled; the runner and the driver use nothing else.
+A builder (`Builder`) adds one vehicle to an empty Exudyn system and returns a `Vehicle`
+handle. The runner, the driver and the rigs use the handle's documented attributes and methods
+only; what a part is made of in Exudyn (its bodies, markers, nodes and their indices) stays
+inside the part (``models/parts.py``, ``tyres/exudyn_element.py``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
 
-from fidelity.deck import Deck
+import numpy as np
+
+from fidelity.deck import WHEELS, Deck
 from fidelity.derive import Derived
 
-WHEELS = ("fl", "fr", "rl", "rr")
+__all__ = ["WHEELS", "BuildOptions", "Builder", "Inputs", "BodyState", "WheelState", "Vehicle"]
+
+
+@dataclass(frozen=True)
+class BuildOptions:
+    """Choices a builder honours that are not part of the vehicle.
+
+    Parameters
+    ----------
+    transient_tyres : bool
+        Tyre slips as first-order states with the tyre file's relaxation lengths.
+    """
+
+    transient_tyres: bool = False
+
+
+class Builder(Protocol):
+    """What every rung's ``build`` is (registered by name in `models.RUNGS`).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        An empty system; the builder only adds items to it (it never assembles or solves).
+    deck : Deck
+        The vehicle as the deck gives it.
+    derived : Derived
+        Everything derived from the deck (`fidelity.derive.derive`); builders compute none of it.
+    road : tyres.contact.Road
+        The road under every tyre.
+    options : BuildOptions
+
+    Returns
+    -------
+    Vehicle
+    """
+
+    def __call__(self, mbs, deck: Deck, derived: Derived, road, options: BuildOptions) -> "Vehicle": ...
 
 
 @dataclass
@@ -22,6 +64,25 @@ class Inputs:
     brake_scale: dict = field(default_factory=dict)   # per wheel multiplier (ABS), default 1
 
 
+class BodyState(NamedTuple):
+    """The body (sprung mass) at its CG, global frame, plain floats."""
+
+    position: list           # [m]
+    velocity: list           # [m/s]
+    acceleration: list       # [m/s^2]
+    angular_velocity: list   # [rad/s]
+    rotation: list           # rotation matrix, 9 floats row by row (body to global)
+
+
+class WheelState(NamedTuple):
+    """One wheel, global frame."""
+
+    centre: tuple            # wheel centre [m]
+    velocity: tuple          # of the wheel centre [m/s]
+    spin_axis: tuple         # unit, pointing to the vehicle's left
+    spin_rate: float         # about the spin axis, relative to the wheel's carrier [rad/s]
+
+
 @dataclass
 class Vehicle:
     """What a builder hands back.
@@ -29,58 +90,123 @@ class Vehicle:
     Attributes
     ----------
     rung : str
-        Builder name.
+        The name the rung is registered under.
     deck : Deck
     derived : Derived
-    bChassis : exudyn.ObjectIndex
-        The body (sprung mass); its node sits at the sprung CG.
-    wheels, tyres : dict
-        By wheel name (fl, fr, rl, rr).
-    steering : object
-        Has ``set(mbs, handwheel)`` and ``lock``/``road_wheel_ratio``.
-    driveline : object
-        Has ``apply(mbs, torque)`` and ``initial_rates(speed, radius)``.
-    brake_capacity : dict
-        Brake torque per wheel at full pedal [N m].
-    rigid_nodes : list
-        Nodes of all rigid bodies (given the initial forward speed).
+    steering_ratio : float
+        Hand-wheel angle per road-wheel angle of this rung at the straight-ahead [-]: the
+        deck's ratio on the rungs that couple the road wheels directly, the rack and arms'
+        on the linkage.
+    suspension_dof : int
+        Degrees of freedom between body and wheels this rung has (axle rolls, wheel travels,
+        bushing deflections). The whole system has 6 (body) + 4 (wheel spins) + this many:
+        steering and driveline are coupled.
+    wheel_travel : bool
+        Each wheel moves in bump on its own (a K&C rig can move the wheel pads).
     notes : list of str
         What this rung leaves out, for the report.
-    items : dict
-        Rung-specific items a rig may read (e.g. ``coil_overs`` by wheel name).
-    step_parts : list
-        Parts with an ``apply(mbs)`` to call every step (e.g. damper tables).
+    wheels : dict
+        `tyres.exudyn_element.Wheel` by wheel name (fl, fr, rl, rr): spin, brake torque.
+    tyres : dict
+        `tyres.exudyn_element.FialaTyre` by wheel name; after each step its ``fx, fy, fz, mz,
+        kappa, alpha, inclination`` are what it applied.
+    inputs : Inputs
+        What the driver sets before each step.
+
+    The remaining fields are the parts the methods use: builders fill them (``body``,
+    ``bodies``, ``steering``, ``driveline``, ``springs``, ``step_parts``), nothing else
+    touches them.
     """
 
     rung: str
     deck: Deck
     derived: Derived
-    bChassis: object
+    steering_ratio: float
+    suspension_dof: int
+    wheel_travel: bool
+    notes: list
     wheels: dict
     tyres: dict
+    body: object
+    bodies: object
     steering: object
     driveline: object
-    brake_capacity: dict
-    rigid_nodes: list
-    notes: list = field(default_factory=list)
-    items: dict = field(default_factory=dict)
+    springs: dict = field(default_factory=dict)
     step_parts: list = field(default_factory=list)
     inputs: Inputs = field(default_factory=Inputs)
 
-    def step(self, mbs, step: float):
+    # ------------------------------------------------------------------ what the runner reads
+
+    def body_state(self, mbs) -> BodyState:
+        """The body's state at the current configuration."""
+        return self.body.state(mbs)
+
+    def wheel_states(self, mbs) -> dict:
+        """`WheelState` of every wheel by name at the current configuration."""
+        out = {}
+        for name in WHEELS:
+            centre, velocity, _, axis, _ = self.wheels[name].read(mbs)
+            out[name] = WheelState(tuple(centre), tuple(velocity), tuple(axis),
+                                   self.wheels[name].spin_rate_rel)
+        return out
+
+    def spring_lengths(self, mbs) -> dict:
+        """Length of each wheel's coil-over [m] by wheel name; NaN on rungs without one."""
+        return {name: (self.springs[name].length(mbs) if name in self.springs else float("nan"))
+                for name in WHEELS}
+
+    # ------------------------------------------------------------------ what the runner does
+
+    def step(self, mbs, step: float) -> None:
         """Apply the current inputs and evaluate the tyres for one step of `step` seconds."""
         inputs = self.inputs
         self.steering.set(mbs, inputs.handwheel)
         for part in self.step_parts:
             part.apply(mbs)
+        wheels = self.wheels
         for name in WHEELS:
-            self.wheels[name].begin_step()
+            wheels[name].begin_step()
         for name in WHEELS:
             self.tyres[name].update(mbs, step)
-        self.driveline.apply(mbs, inputs.drive_torque, self.wheels)
+        self.driveline.apply(mbs, inputs.drive_torque, wheels)
         pedal = inputs.brake_pedal
+        capacity = self.derived.brake_capacity
         for name in WHEELS:
             if pedal > 0.0:
                 scale = inputs.brake_scale.get(name, 1.0)
-                self.wheels[name].add_friction_torque(pedal * scale * self.brake_capacity[name], step)
-            self.wheels[name].apply(mbs)
+                wheels[name].add_friction_torque(pedal * scale * capacity[name], step)
+            wheels[name].apply(mbs)
+
+    def hold_for_statics(self, mbs, held: bool) -> None:
+        """Stand the car on its tyres' radial springs with the wheel spins held (a static solve
+        needs no step function then), or hand tyres and spins back to the dynamic run."""
+        for name in WHEELS:
+            self.tyres[name].static_support(mbs, held)
+            self.wheels[name].hold_spin(mbs, 1e3 if held else 0.0)
+
+    def start_rolling(self, mbs, coordinates: np.ndarray, speed: float) -> None:
+        """Initial state of a run: `coordinates` (the static solution), every body moving
+        forward at `speed` [m/s], each wheel rolling without slip on its static loaded radius
+        and the transmission turning with the driven wheels."""
+        import exudyn as exu
+
+        velocities = np.zeros_like(coordinates)
+        self.bodies.put_forward_speed(mbs, velocities, speed)
+        radii = {name: self.tyres[name].rolling_radius(mbs) for name in WHEELS}
+        for name in WHEELS:
+            self.wheels[name].put_spin_rate(mbs, velocities, speed / radii[name])
+        self.driveline.put_rotor_rate(mbs, velocities, speed, radii)
+        for config in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
+            mbs.systemData.SetODE2Coordinates(coordinates.tolist(), configuration=config)
+            mbs.systemData.SetODE2Coordinates_t(velocities.tolist(), configuration=config)
+
+    # ------------------------------------------------------------------ what a rig does
+
+    def kick_body(self, mbs, velocity) -> None:
+        """Add `velocity` [m/s] (global x, y, z) to the body's in the start state, after
+        `start_rolling` (a ride test's kick)."""
+        self.body.kick(mbs, velocity)
+
+    def clamp_body(self, mbs) -> None:
+        """Fix the body to ground where it stands (before the system is assembled)."""
+        self.body.clamp_to_ground(mbs)

@@ -6,9 +6,8 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from fidelity.constants import G
 from manoeuvres.driver import SpeedController, kmh, ramp_step
-
-G = 9.81
 
 
 @dataclass(frozen=True)

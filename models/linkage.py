@@ -18,12 +18,10 @@ from exudyn.itemInterface import (MarkerBodiesRelativeRotationCoordinate,
                                   ObjectConnectorCoordinate, VObjectConnectorCoordinate)
 
 from fidelity.deck import Deck
-from fidelity.derive import derive
-from fidelity.kinematics import DoubleWishbone, steer_per_rack, travel_per_lower_angle
-from fidelity.vehicle import Vehicle
-from models import register
-from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
-                          rigid_body, wheel_and_tyre, wheel_position)
+from fidelity.derive import Derived
+from fidelity.vehicle import BuildOptions, Vehicle
+from models.parts import (BodySet, Chassis, DamperTables, HandWheel, SpringDamper,
+                          coordinate_coupling, finish, rigid_body, wheel_and_tyre, wheel_position)
 
 # How a corner's unsprung mass is shared between upright (with wheel), lower and upper arm.
 UPRIGHT_SHARE, LOWER_SHARE, UPPER_SHARE = 0.80, 0.12, 0.08
@@ -35,14 +33,14 @@ def mirrored(hardpoints: dict, side: float) -> dict:
     return {k: np.array([p[0], side * p[1], p[2]]) for k, p in hardpoints.items()}
 
 
-def _arm(mbs, name, mass, pivot_a, pivot_b, outer, rigid_nodes):
+def _arm(mbs, name, mass, pivot_a, pivot_b, outer, bodies):
     """An arm as a slender body from the middle of its pivots to its ball joint."""
     inner = 0.5 * (pivot_a + pivot_b)
     length = float(np.linalg.norm(outer - inner))
     width = float(np.linalg.norm(pivot_b - pivot_a))
     i = mass * (length ** 2 + width ** 2) / 12.0
     centre = 0.5 * (inner + outer)
-    return rigid_body(mbs, name, mass, [i, i, i], centre, rigid_nodes), centre
+    return rigid_body(mbs, name, mass, [i, i, i], centre, bodies), centre
 
 
 def _bushing(mbs, name, bBody, body_ref, bArm, arm_ref, point, axis, bushings):
@@ -60,28 +58,25 @@ def _bushing(mbs, name, bBody, body_ref, bArm, arm_ref, point, axis, bushings):
                                     rotationMatrixJoint=frame, useGlobalFrame=True, show=False)
 
 
-@register("linkage")
-def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
-    """Add the full linkage model of `deck` to `mbs` (same signature as every builder)."""
-    d = derive(deck)
-    rigid_nodes = []
+def build(mbs, deck: Deck, derived: Derived, road, options: BuildOptions) -> Vehicle:
+    """Add the full linkage model of `deck` to `mbs` (`fidelity.vehicle.Builder`)."""
+    d = derived
+    bodies = BodySet()
     tri = deck.front.hardpoints["tierod_inner"]
     rack_centre = np.array([tri[0], 0.0, tri[2]])
-    bChassis, cg = chassis(mbs, d, rigid_nodes, carried=[(RACK_MASS, rack_centre)])
+    chassis = Chassis(mbs, d, bodies, carried=[(RACK_MASS, rack_centre)])
+    bChassis, cg = chassis.body, chassis.cg
     hand = HandWheel(mbs, deck)
-    left_front = DoubleWishbone(deck.front.hardpoints, deck.front.static_camber_deg,
-                                deck.front.static_toe_deg)
     # Rack on a prismatic joint across the body, driven from the hand wheel. Positive hand
     # wheel steers left: the rack moves the way that turns the left wheel to the left.
-    bRack = rigid_body(mbs, "rack", RACK_MASS, [0.5, 0.01, 0.5], rack_centre, rigid_nodes)
+    bRack = rigid_body(mbs, "rack", RACK_MASS, [0.5, 0.01, 0.5], rack_centre, bodies)
     mbs.CreatePrismaticJoint(name="rack_slide", itemNumbers=[bChassis, bRack],
                              position=rack_centre.tolist(), axis=[0.0, 1.0, 0.0], show=False)
     mRack = mbs.AddMarker(MarkerBodiesRelativeTranslationCoordinate(
         bodyNumbers=[bChassis, bRack], localPosition0=(rack_centre - cg).tolist(),
         localPosition1=[0.0, 0.0, 0.0], axis0=[0.0, 1.0, 0.0]))
-    direction = float(np.sign(steer_per_rack(left_front)))
     mbs.AddObject(ObjectConnectorCoordinate(   # q_rack = direction * gain * q_hand
-        markerNumbers=[mRack, hand.mHand], factor1=direction * deck.rack_gain,
+        markerNumbers=[mRack, hand.mHand], factor1=d.rack_direction * deck.rack_gain,
         visualization=VObjectConnectorCoordinate(show=False)))
 
     wheels, tyres, coil_overs = {}, {}, {}
@@ -97,11 +92,11 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             hp = mirrored(axle.hardpoints, sign)
             centre = wheel_position(deck, name)
             bLower, lower_ref = _arm(mbs, f"lower_arm_{name}", LOWER_SHARE * m_u, hp["lca_front"],
-                          hp["lca_rear"], hp["lca_outer"], rigid_nodes)
+                          hp["lca_rear"], hp["lca_outer"], bodies)
             bUpper, upper_ref = _arm(mbs, f"upper_arm_{name}", UPPER_SHARE * m_u, hp["uca_front"],
-                          hp["uca_rear"], hp["uca_outer"], rigid_nodes)
+                          hp["uca_rear"], hp["uca_outer"], bodies)
             bUpright = rigid_body(mbs, f"upright_{name}", UPRIGHT_SHARE * m_u, UPRIGHT_SHARE * i_u,
-                                  centre, rigid_nodes)
+                                  centre, bodies)
             lower_axis = hp["lca_rear"] - hp["lca_front"]
             upper_axis = hp["uca_rear"] - hp["uca_front"]
             for arm, body, ref, axis in (("lower", bLower, lower_ref, lower_axis),
@@ -123,29 +118,27 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
                                          localPosition0=(hp["tierod_outer"] - centre).tolist(),
                                          localPosition1=(hp["tierod_inner"] - inner_ref).tolist(),
                                          show=False)
-            spring_length = float(np.linalg.norm(hp["spring_upper"] - hp["spring_lower"]))
-            free_length = (axle.spring_free_length if axle.spring_free_length is not None
-                           else spring_length + ad.spring_force_static / axle.spring_rate)
-            coil_overs[name] = mbs.CreateSpringDamper(
-                name=f"coil_over_{name}", itemNumbers=[bChassis, bLower],
-                localPosition0=(hp["spring_upper"] - cg).tolist(),
-                localPosition1=(hp["spring_lower"] - lower_ref).tolist(),
-                referenceLength=free_length, stiffness=axle.spring_rate,
-                damping=axle.damper.slope(), show=False)
-            # Bump-positive lower-arm angle, for the anti-roll bar.
-            side_linkage = DoubleWishbone(hp)
-            rate = travel_per_lower_angle(side_linkage)
-            lower_rotation[side] = (mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
+            coil_overs[name] = SpringDamper(
+                mbs, f"coil_over_{name}", (bChassis, bLower),
+                ((hp["spring_upper"] - cg).tolist(), (hp["spring_lower"] - lower_ref).tolist()),
+                ad.spring_free_length, axle.spring_rate, axle.damper.slope())
+            # Bump-positive lower-arm angle, for the anti-roll bar: the right arm is the mirror.
+            lever = sign * ad.lower_arm_lever
+            lower_rotation[side] = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
                 bodyNumbers=[bChassis, bLower],
-                axis0=(np.sign(rate) * lower_axis / np.linalg.norm(lower_axis)).tolist())), abs(rate))
-            dampers.add(mbs, lower_rotation[side][0], axle.damper, [-ad.motion_ratio * abs(rate)])
-            wheels[name], tyres[name] = wheel_and_tyre(
-                mbs, deck, name, bUpright, centre, road=road, transient=transient_tyres,
-                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+                axis0=(np.sign(lever) * lower_axis / np.linalg.norm(lower_axis)).tolist()))
+            dampers.add(mbs, lower_rotation[side], axle.damper, [-ad.motion_ratio * abs(lever)])
+            wheels[name], tyres[name] = wheel_and_tyre(mbs, deck, d, name, bUpright, centre, road,
+                                                       options)
         if axle.anti_roll_bar_rate > 0.0:
-            (mL, rate_l), (mR, rate_r) = lower_rotation["l"], lower_rotation["r"]
-            coordinate_coupling(mbs, mL, mR, axle.anti_roll_bar_rate * rate_l * rate_r)
-    return finish(mbs, "linkage", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["ideal joints (no bushing compliance)" if deck.front.bushings is None
-                   and deck.rear.bushings is None else "arm pivots on bushings"], dampers=dampers,
-                  items={"coil_overs": coil_overs})
+            coordinate_coupling(mbs, lower_rotation["l"], lower_rotation["r"],
+                                axle.anti_roll_bar_rate * ad.lower_arm_lever * ad.lower_arm_lever)
+    on_bushings = deck.front.bushings is not None or deck.rear.bushings is not None
+    # Each arm on bushings moves in 6 directions instead of turning about its pivot axis.
+    arms_on_bushings = 4 * sum(a.bushings is not None for a in (deck.front, deck.rear))
+    return finish(mbs, "linkage", deck, d, chassis, bodies, wheels, tyres, hand,
+                  steering_ratio=d.linkage_steering_ratio,
+                  suspension_dof=4 + 5 * arms_on_bushings, wheel_travel=True,
+                  notes=["arm pivots on bushings" if on_bushings
+                         else "ideal joints (no bushing compliance)"],
+                  dampers=dampers, springs=coil_overs)

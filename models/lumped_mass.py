@@ -12,10 +12,9 @@ from __future__ import annotations
 from exudyn.itemInterface import MarkerBodiesRelativeTranslationCoordinate
 
 from fidelity.deck import Deck
-from fidelity.derive import G, derive
-from fidelity.vehicle import Vehicle
-from models import register
-from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
+from fidelity.derive import Derived
+from fidelity.vehicle import BuildOptions, Vehicle
+from models.parts import (BodySet, Chassis, DamperTables, HandWheel, coordinate_coupling, finish,
                           preloaded_spring, rigid_body, steer_coupler, wheel_and_tyre,
                           wheel_position)
 
@@ -24,12 +23,12 @@ SLIDER = [1, 1, 0, 1, 1, 1]
 STEERED_SLIDER = [1, 1, 0, 1, 1, 0]
 
 
-@register("lumped_mass")
-def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
-    """Add the lumped-mass model of `deck` to `mbs` (same signature as every builder)."""
-    d = derive(deck)
-    rigid_nodes = []
-    bChassis, cg = chassis(mbs, d, rigid_nodes)
+def build(mbs, deck: Deck, derived: Derived, road, options: BuildOptions) -> Vehicle:
+    """Add the lumped-mass model of `deck` to `mbs` (`fidelity.vehicle.Builder`)."""
+    d = derived
+    bodies = BodySet()
+    chassis = Chassis(mbs, d, bodies)
+    bChassis, cg = chassis.body, chassis.cg
     hand = HandWheel(mbs, deck)
     wheels, tyres = {}, {}
     dampers = DamperTables()
@@ -41,7 +40,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             name = axle_name[0] + side
             centre = wheel_position(deck, name)
             bCorner = rigid_body(mbs, f"corner_{name}", axle.unsprung_mass, axle.unsprung_inertia,
-                                 centre, rigid_nodes)
+                                 centre, bodies)
             steered = axle_name == "front"
             mbs.CreateGenericJoint(name=f"slider_{name}", itemNumbers=[bChassis, bCorner],
                                    position=centre.tolist(),
@@ -51,18 +50,15 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             travel[side] = mbs.AddMarker(MarkerBodiesRelativeTranslationCoordinate(
                 bodyNumbers=[bChassis, bCorner], localPosition0=(centre - cg).tolist(),
                 localPosition1=[0.0, 0.0, 0.0], axis0=[0.0, 0.0, 1.0]))
-            # The spring holds the corner's share of the sprung weight at the design position
-            # (or what the deck's free length gives).
-            preload = (d.static_loads[name] - axle.unsprung_mass * G
-                       if axle.spring_free_length is None else ad.wheel_preload)
-            preloaded_spring(mbs, travel[side], ad.wheel_rate, ad.damping_at_wheel, preload)
+            preloaded_spring(mbs, travel[side], ad.wheel_rate, ad.damping_at_wheel,
+                             d.wheel_preloads[name])
             dampers.add(mbs, travel[side], axle.damper, [-ad.motion_ratio])
-            wheels[name], tyres[name] = wheel_and_tyre(
-                mbs, deck, name, bCorner, centre, road=road, transient=transient_tyres,
-                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+            wheels[name], tyres[name] = wheel_and_tyre(mbs, deck, d, name, bCorner, centre, road,
+                                                       options)
         if axle.anti_roll_bar_rate > 0.0:
             coordinate_coupling(mbs, travel["l"], travel["r"], axle.anti_roll_bar_rate)
-    return finish(mbs, "lumped_mass", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["roll centres on the ground (vertical wheel travel)",
-                   "no camber change or bump steer; parallel steer on vertical axes"],
+    return finish(mbs, "lumped_mass", deck, d, chassis, bodies, wheels, tyres, hand,
+                  steering_ratio=deck.steering_ratio, suspension_dof=4, wheel_travel=True,
+                  notes=["roll centres on the ground (vertical wheel travel)",
+                         "no camber change or bump steer; parallel steer on vertical axes"],
                   dampers=dampers)

@@ -1,7 +1,8 @@
 """Parts every rung shares: chassis, wheel with its Fiala tyre, steering coupler, driveline
 (the lecture's dummy transmission part and its couplers), brakes.
 
-Parts only add items to the `mbs` they are given.
+Parts only add items to the `mbs` they are given, and keep their Exudyn indices to themselves:
+what the runner and the rigs need of them they offer as methods (see `fidelity.vehicle`).
 """
 from __future__ import annotations
 
@@ -11,36 +12,54 @@ import exudyn as exu
 from exudyn.itemInterface import (LoadCoordinate, LoadTorqueVector, MarkerBodiesRelativeRotationCoordinate,
                                   MarkerBodyRigid, MarkerNodeCoordinate, Node1D, NodePointGround,
                                   ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
-                                  ObjectRotationalMass1D, VObjectConnectorCoordinate,
-                                  VObjectConnectorCoordinateSpringDamper)
+                                  ObjectJointGeneric, ObjectRotationalMass1D,
+                                  VObjectConnectorCoordinate, VObjectConnectorCoordinateSpringDamper,
+                                  VObjectJointGeneric)
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
+from fidelity.constants import GRAVITY
 from fidelity.deck import Deck
-from fidelity.derive import Derived
+from fidelity.derive import Derived, axle_of
 from fidelity.kinematics import spin_axis
-from fidelity.vehicle import Vehicle
+from fidelity.vehicle import BodyState, BuildOptions, Vehicle
 from tyres.exudyn_element import FialaTyre, Wheel
 
-GRAVITY = [0.0, 0.0, -9.81]
 # Euler parameters: no spinning rigid bodies here (wheel spin is a node), so no numerical
 # damping is needed, unlike rotation vectors (EXUDYN-NOTES.md).
 NODE_TYPE = exu.NodeType.RotationEulerParameters
+_OUT = exu.OutputVariableType
+_ORIGIN = [0.0, 0.0, 0.0]
 
 
-def rigid_body(mbs, name: str, mass: float, inertia, position, rigid_nodes: list):
+class BodySet:
+    """The rigid bodies of a rung, so that a run can start them all at one forward speed."""
+
+    def __init__(self):
+        self._nodes = []
+
+    def add(self, mbs, body) -> None:
+        self._nodes.append(mbs.GetObject(body)["nodeNumber"])
+
+    def put_forward_speed(self, mbs, velocities: np.ndarray, speed: float) -> None:
+        """Write `speed` [m/s] as every body's x velocity into the ODE2 `velocities`."""
+        for node in self._nodes:
+            velocities[mbs.GetNodeODE2Index(node)] = speed
+
+
+def rigid_body(mbs, name: str, mass: float, inertia, position, bodies: BodySet):
     """A rigid body at `position` (its centre of mass) with a 3x3 `inertia` about it."""
     inertia = np.asarray(inertia, dtype=float)
     if inertia.shape == (3,):
         inertia = np.diag(inertia)
     b = mbs.CreateRigidBody(name=name, inertia=RigidBodyInertia(mass=mass, inertiaTensor=inertia),
-                            referencePosition=list(map(float, position)), gravity=GRAVITY,
+                            referencePosition=list(map(float, position)), gravity=list(GRAVITY),
                             nodeType=NODE_TYPE, show=False)
-    rigid_nodes.append(mbs.GetObject(b)["nodeNumber"])
+    bodies.add(mbs, b)
     return b
 
 
-def chassis(mbs, derived: Derived, rigid_nodes: list, carried=()):
-    """The sprung body (with ballast), node at its CG.
+class Chassis:
+    """The sprung body (with ballast), its node at its CG.
 
     Parameters
     ----------
@@ -48,31 +67,59 @@ def chassis(mbs, derived: Derived, rigid_nodes: list, carried=()):
         Parts of the sprung mass that the rung models as bodies of their own (a steering
         rack): taken out of the body so that the total mass and CG stay the deck's.
 
-    Returns
-    -------
-    bChassis : exudyn.ObjectIndex
+    Attributes
+    ----------
+    body : exudyn.ObjectIndex
+        For the builder's joints.
     cg : numpy.ndarray
         Where the body's node is [m].
     """
-    m = derived.sprung_mass
-    cg = np.asarray(derived.sprung_cg, dtype=float)
-    inertia = np.asarray(derived.sprung_inertia, dtype=float)
-    if carried:
-        m_rest = m - sum(mass for mass, _ in carried)
-        cg_rest = (m * cg - sum(mass * np.asarray(p) for mass, p in carried)) / m_rest
-        # Inertia of the rest about its own centre: remove the parts' point-mass terms.
-        def point(mass, r):
-            return mass * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
-        inertia = inertia + point(m, cg - cg) - point(m_rest, cg_rest - cg)
-        for mass, p in carried:
-            inertia = inertia - point(mass, np.asarray(p) - cg)
-        m, cg = m_rest, cg_rest
-    return rigid_body(mbs, "chassis", m, inertia, cg, rigid_nodes), cg
+
+    def __init__(self, mbs, derived: Derived, bodies: BodySet, carried=()):
+        m = derived.sprung_mass
+        cg = np.asarray(derived.sprung_cg, dtype=float)
+        inertia = np.asarray(derived.sprung_inertia, dtype=float)
+        if carried:
+            m_rest = m - sum(mass for mass, _ in carried)
+            cg_rest = (m * cg - sum(mass * np.asarray(p) for mass, p in carried)) / m_rest
+            # Inertia of the rest about its own centre: remove the parts' point-mass terms.
+            def point(mass, r):
+                return mass * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+            inertia = inertia + point(m, cg - cg) - point(m_rest, cg_rest - cg)
+            for mass, p in carried:
+                inertia = inertia - point(mass, np.asarray(p) - cg)
+            m, cg = m_rest, cg_rest
+        self.body = rigid_body(mbs, "chassis", m, inertia, cg, bodies)
+        self.cg = cg
+
+    def state(self, mbs) -> BodyState:
+        b = self.body
+        return BodyState(mbs.GetObjectOutputBody(b, _OUT.Position, _ORIGIN).tolist(),
+                         mbs.GetObjectOutputBody(b, _OUT.Velocity, _ORIGIN).tolist(),
+                         mbs.GetObjectOutputBody(b, _OUT.Acceleration, _ORIGIN).tolist(),
+                         mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, _ORIGIN).tolist(),
+                         mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, _ORIGIN).tolist())
+
+    def kick(self, mbs, velocity) -> None:
+        """Add `velocity` [m/s] to the body's translational velocity in the start state."""
+        i = mbs.GetNodeODE2Index(mbs.GetObject(self.body)["nodeNumber"])
+        for config in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
+            v = np.array(mbs.systemData.GetODE2Coordinates_t(configuration=config))
+            v[i:i + 3] += velocity
+            mbs.systemData.SetODE2Coordinates_t(v.tolist(), configuration=config)
+
+    def clamp_to_ground(self, mbs) -> None:
+        """A joint holding the body in all six directions where it is (before assembly)."""
+        mGround = mbs.AddMarker(MarkerBodyRigid(bodyNumber=mbs.CreateGround(),
+                                                localPosition=self.cg.tolist()))
+        mBody = mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.body))
+        mbs.AddObject(ObjectJointGeneric(markerNumbers=[mGround, mBody], constrainedAxes=[1] * 6,
+                                         visualization=VObjectJointGeneric(show=False)))
 
 
 def wheel_position(deck: Deck, name: str) -> np.ndarray:
     """Design wheel centre of wheel `name` (fl, fr, rl, rr)."""
-    axle = deck.front if name[0] == "f" else deck.rear
+    axle = deck.axle(axle_of(name))
     wc = axle.wheel_centre.copy()
     if name[1] == "r":
         wc[1] = -wc[1]
@@ -81,18 +128,17 @@ def wheel_position(deck: Deck, name: str) -> np.ndarray:
 
 def wheel_axis(deck: Deck, name: str) -> np.ndarray:
     """Design spin axis (pointing left) of wheel `name`, from the static alignment."""
-    axle = deck.front if name[0] == "f" else deck.rear
+    axle = deck.axle(axle_of(name))
     return spin_axis(axle.static_camber_deg, axle.static_toe_deg, +1 if name[1] == "l" else -1)
 
 
-def wheel_and_tyre(mbs, deck: Deck, name: str, carrier, carrier_position, road=None,
-                   transient: bool = False, extra_spin_inertia: float = 0.0):
+def wheel_and_tyre(mbs, deck: Deck, derived: Derived, name: str, carrier, carrier_position, road,
+                   options: BuildOptions):
     """A wheel on `carrier` (whose reference point is at `carrier_position`) and its tyre."""
-    axle = deck.front if name[0] == "f" else deck.rear
     centre = wheel_position(deck, name)
     wheel = Wheel(mbs, carrier, centre - np.asarray(carrier_position), wheel_axis(deck, name),
-                  axle.wheel_spin_inertia + extra_spin_inertia, centre, name)
-    return wheel, FialaTyre(mbs, wheel, deck.tyre, road=road, transient=transient)
+                  derived.spin_inertia[name], centre, name)
+    return wheel, FialaTyre(mbs, wheel, deck.tyre, road=road, transient=options.transient_tyres)
 
 
 class HandWheel:
@@ -140,9 +186,8 @@ class Driveline:
     between them (added to their spin inertia by the builder, see `spin_inertia_share`).
     """
 
-    def __init__(self, mbs, deck: Deck, chassis_body, wheels: dict):
-        self.driven = {"front": ("fl", "fr"), "rear": ("rl", "rr"),
-                       "all": ("fl", "fr", "rl", "rr")}[deck.driven_axle]
+    def __init__(self, mbs, deck: Deck, derived: Derived, chassis_body, wheels: dict):
+        self.driven = derived.driven_wheels
         self.kind = deck.differential
         self.mBody = mbs.AddMarker(MarkerBodyRigid(bodyNumber=chassis_body))
         self.lReaction = mbs.AddLoad(LoadTorqueVector(markerNumber=self.mBody, loadVector=[0.0] * 3,
@@ -160,14 +205,6 @@ class Driveline:
                     visualization=VObjectConnectorCoordinate(show=False)))
         self.torque = 0.0
 
-    @staticmethod
-    def spin_inertia_share(deck: Deck, name: str) -> float:
-        """Transmission inertia added to wheel `name`'s spin inertia (open differential)."""
-        driven = {"front": ("fl", "fr"), "rear": ("rl", "rr"), "all": ("fl", "fr", "rl", "rr")}
-        if deck.differential != "open" or name not in driven[deck.driven_axle]:
-            return 0.0
-        return deck.transmission_inertia / len(driven[deck.driven_axle])
-
     def apply(self, mbs, torque: float, wheels: dict):
         """Drive torque [N m] between transmission and body for this step."""
         if self.kind == "spool":
@@ -182,16 +219,12 @@ class Driveline:
             mbs.SetLoadParameter(self.lReaction, "loadVector", [0.0, -float(torque), 0.0])
             self.torque = torque
 
-    def set_initial_rate(self, mbs, rate: float):
+    def put_rotor_rate(self, mbs, velocities: np.ndarray, speed: float, radii: dict) -> None:
+        """Write the transmission's rate at `speed` [m/s] on the driven wheels' `radii` [m]
+        into the ODE2 `velocities` (an open differential has no rotor of its own)."""
         if self.nRotor is not None:
-            mbs.SetNodeParameter(self.nRotor, "initialVelocities", [float(rate)])
-
-
-def brake_capacity(deck: Deck) -> dict:
-    """Brake torque per wheel at full pedal [N m]."""
-    front = 0.5 * deck.brake_torque_per_pedal * deck.brake_front_fraction
-    rear = 0.5 * deck.brake_torque_per_pedal * (1.0 - deck.brake_front_fraction)
-    return {"fl": front, "fr": front, "rl": rear, "rr": rear}
+            velocities[mbs.GetNodeODE2Index(self.nRotor)] = speed / np.mean(
+                [radii[n] for n in self.driven])
 
 
 def ground_coordinate(mbs):
@@ -224,24 +257,42 @@ def coordinate_coupling(mbs, marker0, marker1, stiffness: float):
 
 
 def steered_knuckle(mbs, hand: HandWheel, carrier, centre, mass: float, inertia, ratio: float,
-                    rigid_nodes: list, name: str):
+                    bodies: BodySet, name: str):
     """A knuckle turning on `carrier` about the vertical through the wheel centre, coupled to the hand wheel."""
-    bKnuckle = rigid_body(mbs, f"knuckle_{name}", mass, inertia, centre, rigid_nodes)
+    bKnuckle = rigid_body(mbs, f"knuckle_{name}", mass, inertia, centre, bodies)
     mbs.CreateRevoluteJoint(name=f"steer_{name}", itemNumbers=[carrier, bKnuckle],
                             position=list(map(float, centre)), axis=[0.0, 0.0, 1.0], show=False)
     steer_coupler(mbs, hand, carrier, bKnuckle, ratio)
     return bKnuckle
 
 
-def finish(mbs, rung: str, deck: Deck, derived: Derived, bChassis, wheels: dict, tyres: dict,
-           hand: HandWheel, rigid_nodes: list, notes: list, dampers=None, **extra):
+def finish(mbs, rung: str, deck: Deck, derived: Derived, chassis: Chassis, bodies: BodySet,
+           wheels: dict, tyres: dict, hand: HandWheel, *, steering_ratio: float,
+           suspension_dof: int, wheel_travel: bool, notes: list, dampers=None,
+           springs: dict | None = None) -> Vehicle:
     """The driveline and the `Vehicle` handle, common to every builder."""
-    driveline = Driveline(mbs, deck, bChassis, wheels)
+    driveline = Driveline(mbs, deck, derived, chassis.body, wheels)
     step_parts = [dampers] if dampers is not None and dampers.items else []
-    return Vehicle(rung=rung, deck=deck, derived=derived, bChassis=bChassis, wheels=wheels,
-                   tyres=tyres, steering=hand, driveline=driveline,
-                   brake_capacity=brake_capacity(deck), rigid_nodes=rigid_nodes, notes=notes,
-                   step_parts=step_parts, **extra)
+    return Vehicle(rung=rung, deck=deck, derived=derived, steering_ratio=steering_ratio,
+                   suspension_dof=suspension_dof, wheel_travel=wheel_travel, notes=notes,
+                   wheels=wheels, tyres=tyres, body=chassis, bodies=bodies, steering=hand,
+                   driveline=driveline, springs=springs or {}, step_parts=step_parts)
+
+
+class SpringDamper:
+    """A spring-damper between two bodies (a coil-over) whose length a rig reads."""
+
+    def __init__(self, mbs, name: str, bodies, local_positions, free_length: float,
+                 stiffness: float, damping: float):
+        self._item = mbs.CreateSpringDamper(name=name, itemNumbers=list(bodies),
+                                            localPosition0=list(local_positions[0]),
+                                            localPosition1=list(local_positions[1]),
+                                            referenceLength=free_length, stiffness=stiffness,
+                                            damping=damping, show=False)
+
+    def length(self, mbs) -> float:
+        """Current length [m]."""
+        return float(mbs.GetObjectOutput(self._item, _OUT.Distance))
 
 
 class DamperTables:

@@ -13,19 +13,17 @@ import numpy as np
 from exudyn.itemInterface import MarkerBodiesRelativeRotationCoordinate
 
 from fidelity.deck import Deck
-from fidelity.derive import derive
-from fidelity.vehicle import Vehicle
-from models import register
-from models.parts import (DamperTables, Driveline, HandWheel, chassis, finish, rigid_body, steered_knuckle,
-                          wheel_and_tyre, wheel_position)
+from fidelity.derive import Derived
+from fidelity.vehicle import BuildOptions, Vehicle
+from models.parts import (BodySet, Chassis, DamperTables, HandWheel, finish, rigid_body,
+                          steered_knuckle, wheel_and_tyre, wheel_position)
 
 # Share of an axle's unsprung mass given to the axle part when knuckles carry the wheels.
 BEAM_SHARE = 0.1
 
 
-@register("roll_stiffness")
-def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
-    """Add the roll-stiffness model of `deck` to `mbs`.
+def build(mbs, deck: Deck, derived: Derived, road, options: BuildOptions) -> Vehicle:
+    """Add the roll-stiffness model of `deck` to `mbs` (`fidelity.vehicle.Builder`).
 
     Parameters
     ----------
@@ -33,18 +31,20 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
         Empty system to build into.
     deck : Deck
         The vehicle.
-    road : tyres.contact.Road, optional
-        Road under all tyres (flat, mu 1 by default).
-    transient_tyres : bool
-        Use the tyres' relaxation-length option.
+    derived : Derived
+        Its derived values (roll stiffnesses, roll centres, masses).
+    road : tyres.contact.Road
+        Road under all tyres.
+    options : BuildOptions
 
     Returns
     -------
     Vehicle
     """
-    d = derive(deck)
-    rigid_nodes = []
-    bChassis, cg = chassis(mbs, d, rigid_nodes)
+    d = derived
+    bodies = BodySet()
+    chassis = Chassis(mbs, d, bodies)
+    bChassis = chassis.body
     hand = HandWheel(mbs, deck)
     rc_front = np.array([0.0, 0.0, d.front.roll_centre_height])
     rc_rear = np.array([-deck.wheelbase, 0.0, d.rear.roll_centre_height])
@@ -67,7 +67,7 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
         else:
             m_beam = 2 * m_u
             i_beam = 2 * i_u + 2 * m_u * np.array([half ** 2, 0.0, half ** 2])
-        bAxle = rigid_body(mbs, f"axle_{axle_name}", m_beam, i_beam, mid, rigid_nodes)
+        bAxle = rigid_body(mbs, f"axle_{axle_name}", m_beam, i_beam, mid, bodies)
         mbs.CreateRevoluteJoint(name=f"roll_{axle_name}", itemNumbers=[bChassis, bAxle],
                                 position=rc.tolist(), axis=roll_axis, show=False)
         mbs.CreateTorsionalSpringDamper(name=f"roll_spring_{axle_name}", itemNumbers=[bChassis, bAxle],
@@ -84,14 +84,14 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             if steered:
                 m_k = 0.5 * (2 * m_u - m_beam)
                 carrier = steered_knuckle(mbs, hand, bAxle, centre, m_k, i_u * m_k / m_u,
-                                          deck.steering_ratio, rigid_nodes, name)
+                                          deck.steering_ratio, bodies, name)
                 carrier_pos = centre
             else:
                 carrier, carrier_pos = bAxle, mid
-            wheels[name], tyres[name] = wheel_and_tyre(
-                mbs, deck, name, carrier, carrier_pos, road=road, transient=transient_tyres,
-                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
-    return finish(mbs, "roll_stiffness", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["no heave or pitch travel of the suspension (tyres only)",
-                   "no camber change with roll; parallel steer on vertical axes"],
+            wheels[name], tyres[name] = wheel_and_tyre(mbs, deck, d, name, carrier, carrier_pos,
+                                                       road, options)
+    return finish(mbs, "roll_stiffness", deck, d, chassis, bodies, wheels, tyres, hand,
+                  steering_ratio=deck.steering_ratio, suspension_dof=2, wheel_travel=False,
+                  notes=["no heave or pitch travel of the suspension (tyres only)",
+                         "no camber change with roll; parallel steer on vertical axes"],
                   dampers=dampers)

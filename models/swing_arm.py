@@ -14,10 +14,9 @@ import numpy as np
 from exudyn.itemInterface import MarkerBodiesRelativeRotationCoordinate
 
 from fidelity.deck import Deck
-from fidelity.derive import G, derive
-from fidelity.vehicle import Vehicle
-from models import register
-from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinate_coupling, finish,
+from fidelity.derive import Derived
+from fidelity.vehicle import BuildOptions, Vehicle
+from models.parts import (BodySet, Chassis, DamperTables, HandWheel, coordinate_coupling, finish,
                           preloaded_spring, rigid_body, steered_knuckle, wheel_and_tyre,
                           wheel_position)
 
@@ -25,12 +24,12 @@ from models.parts import (DamperTables, Driveline, HandWheel, chassis, coordinat
 ARM_SHARE = 0.1
 
 
-@register("swing_arm")
-def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
-    """Add the swing-arm model of `deck` to `mbs` (same signature as every builder)."""
-    d = derive(deck)
-    rigid_nodes = []
-    bChassis, cg = chassis(mbs, d, rigid_nodes)
+def build(mbs, deck: Deck, derived: Derived, road, options: BuildOptions) -> Vehicle:
+    """Add the swing-arm model of `deck` to `mbs` (`fidelity.vehicle.Builder`)."""
+    d = derived
+    bodies = BodySet()
+    chassis = Chassis(mbs, d, bodies)
+    bChassis = chassis.body
     hand = HandWheel(mbs, deck)
     wheels, tyres = {}, {}
     dampers = DamperTables()
@@ -43,39 +42,36 @@ def build(mbs, deck: Deck, road=None, transient_tyres: bool = False) -> Vehicle:
             name = axle_name[0] + side
             centre = wheel_position(deck, name)
             pivot = np.array([centre[0], sign * ic_y, ic_z])
-            reach = abs(centre[1] - pivot[1])       # lateral arm of the wheel centre
+            reach = ad.swing_arm_reach
             steered = axle_name == "front"
             m_u = axle.unsprung_mass
             i_u = np.array(axle.unsprung_inertia)
             m_arm = ARM_SHARE * m_u if steered else m_u
             # The arm's mass sits at the wheel centre (a light arm with a heavy hub).
-            bArm = rigid_body(mbs, f"arm_{name}", m_arm, i_u * m_arm / m_u, centre, rigid_nodes)
+            bArm = rigid_body(mbs, f"arm_{name}", m_arm, i_u * m_arm / m_u, centre, bodies)
             # Bump-positive axis: +x turns the left wheel up about an inboard centre, -x the right.
             axis = [sign, 0.0, 0.0]
             mbs.CreateRevoluteJoint(name=f"pivot_{name}", itemNumbers=[bChassis, bArm],
                                     position=pivot.tolist(), axis=axis, show=False)
             rotation[side] = mbs.AddMarker(MarkerBodiesRelativeRotationCoordinate(
                 bodyNumbers=[bChassis, bArm], axis0=axis))
-            # Tyre load at the contact point, less the corner's weight, about the pivot (or what
-            # the deck's free length gives).
-            preload = (d.static_loads[name] - m_u * G if axle.spring_free_length is None
-                       else ad.wheel_preload) * reach
+            # Wheel rate, damping and preload at the wheel centre, about the pivot.
             preloaded_spring(mbs, rotation[side], ad.wheel_rate * reach ** 2,
-                             ad.damping_at_wheel * reach ** 2, preload)
+                             ad.damping_at_wheel * reach ** 2, d.wheel_preloads[name] * reach)
             dampers.add(mbs, rotation[side], axle.damper, [-ad.motion_ratio * reach])
             if steered:
                 m_k = m_u - m_arm
                 carrier = steered_knuckle(mbs, hand, bArm, centre, m_k, i_u * m_k / m_u,
-                                          deck.steering_ratio, rigid_nodes, name)
+                                          deck.steering_ratio, bodies, name)
             else:
                 carrier = bArm
-            wheels[name], tyres[name] = wheel_and_tyre(
-                mbs, deck, name, carrier, centre, road=road, transient=transient_tyres,
-                extra_spin_inertia=Driveline.spin_inertia_share(deck, name))
+            wheels[name], tyres[name] = wheel_and_tyre(mbs, deck, d, name, carrier, centre, road,
+                                                       options)
         if axle.anti_roll_bar_rate > 0.0:
-            reach = abs(deck.axle(axle_name).half_track - ic_y)
-            coordinate_coupling(mbs, rotation["l"], rotation["r"], axle.anti_roll_bar_rate * reach ** 2)
-    return finish(mbs, "swing_arm", deck, d, bChassis, wheels, tyres, hand, rigid_nodes,
-                  ["linkage geometry linearised at design: fixed instant centres, roll centre "
-                   "and camber gain", "no bump steer; parallel steer on vertical axes"],
+            coordinate_coupling(mbs, rotation["l"], rotation["r"],
+                                axle.anti_roll_bar_rate * ad.swing_arm_reach ** 2)
+    return finish(mbs, "swing_arm", deck, d, chassis, bodies, wheels, tyres, hand,
+                  steering_ratio=deck.steering_ratio, suspension_dof=4, wheel_travel=True,
+                  notes=["linkage geometry linearised at design: fixed instant centres, roll "
+                         "centre and camber gain", "no bump steer; parallel steer on vertical axes"],
                   dampers=dampers)

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from fidelity.simulate import simulate
-
-G = 9.81
+from models import rungs
 
 
 class ConstantPedal:
@@ -25,7 +24,7 @@ class ConstantPedal:
         return drive
 
 
-@pytest.mark.parametrize("rung", ["roll_stiffness", "lumped_mass", "swing_arm", "linkage"])
+@pytest.mark.parametrize("rung", rungs())
 def test_brakes_decelerate_as_their_torque_predicts_and_hold_at_rest(rung, deck, derived):
     pedal = 0.3
     r = simulate(deck, rung, ConstantPedal(pedal))

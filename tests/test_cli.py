@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fidelity.cli import main
-from fidelity.results import CHANNELS
+from fidelity.channels import CHANNELS
 
 
 def run_cli(args, cwd):

@@ -8,15 +8,14 @@ import pytest
 from fidelity.deck import Damper
 from fidelity.simulate import simulate
 from manoeuvres.step_steer import StepSteer
-
-RUNGS = ("roll_stiffness", "lumped_mass", "swing_arm", "linkage")
+from models import rungs
 
 
 def with_dampers(deck, front, rear):
     return replace(deck, front=replace(deck.front, damper=front), rear=replace(deck.rear, damper=rear))
 
 
-@pytest.mark.parametrize("rung", RUNGS)
+@pytest.mark.parametrize("rung", rungs())
 def test_straight_line_table_equals_linear_damper(deck, rung):
     c_f, c_r = deck.front.damper.coefficient, deck.rear.damper.coefficient
     tables = with_dampers(deck, Damper(table=((-2.0, -2.0 * c_f), (2.0, 2.0 * c_f))),
@@ -28,7 +27,7 @@ def test_straight_line_table_equals_linear_damper(deck, rung):
         np.testing.assert_allclose(b[key], a[key], rtol=1e-7, atol=1e-9 * np.max(np.abs(a[key])))
 
 
-@pytest.mark.parametrize("rung", RUNGS)
+@pytest.mark.parametrize("rung", rungs())
 def test_digressive_table_changes_transient_not_steady_state(deck, rung):
     def digressive(c):   # steep to 0.1 m/s, then a quarter of that; rebound twice bump
         return Damper(table=((-1.0, -0.5 * c * 0.25 - 0.05 * c), (-0.1, -0.05 * c), (0.0, 0.0),

@@ -6,9 +6,8 @@ import pytest
 import yaml
 
 from fidelity.deck import DeckError, load_deck, resolve_deck_path
+from fidelity.constants import G
 from fidelity.derive import derive
-
-G = 9.81
 
 
 @pytest.fixture

@@ -5,8 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fidelity.constants import G
+from fidelity.quarter_car import run_quarter_car
 from tyres import load_tyre
-from tyres.quarter_car import run_quarter_car
 
 TYRE = load_tyre(Path(__file__).resolve().parents[1] / "tyres" / "data" / "sedan_205_55R16.tir")
 MASS = 400.0      # quarter car [kg]
@@ -23,18 +24,18 @@ def run_wheel(speed, brake=0.0, step=0.005, end=5.0, transient=False):
 def test_rolling_wheel_loses_speed_only_to_rolling_resistance(speed):
     t, vx, vz, tyre, z0 = run_wheel(speed)
     # Energy: (m + J / r^2) dv/dt = -C_rr Fz / r  (the moment arm's torque seen at the tread).
-    decel = TYRE.rolling_resistance * MASS * 9.81 / z0 / (MASS + SPIN / z0 ** 2)
+    decel = TYRE.rolling_resistance * MASS * G / z0 / (MASS + SPIN / z0 ** 2)
     measured = (vx[0] - vx[-1]) / (t[-1] - t[0])
     assert measured == pytest.approx(decel, rel=0.02)
     assert np.max(np.abs(vz)) < 1e-6          # static start on the tyre: no bounce
-    assert tyre.fz == pytest.approx(MASS * 9.81, rel=1e-6)
+    assert tyre.fz == pytest.approx(MASS * G, rel=1e-6)
 
 
 def test_locked_wheel_slides_to_rest():
     speed = 20.0
     t, vx, _, tyre, _ = run_wheel(speed, brake=3000.0, end=4.0)
     # Locked: kappa = -1, S = 1, U = UMIN: Fx = U Fz - (U Fz)^2 / (4 Cs).
-    ufz = TYRE.umin * MASS * 9.81
+    ufz = TYRE.umin * MASS * G
     decel = (ufz - ufz ** 2 / (4 * TYRE.cslip)) / MASS
     stopped = t[np.argmax(vx < 0.05)]
     assert stopped == pytest.approx(speed / decel, rel=0.03)

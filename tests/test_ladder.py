@@ -1,45 +1,32 @@
-"""The four rungs from one deck, held to each other and to theory: static loads, degrees of
-freedom, the 0.3 g steady state, straight running, symmetry, and the K&C rig."""
+"""The rungs from one deck, held to each other and to theory: the 0.3 g steady state, the
+roll-centre theory for their differences, the K&C rig, spring free length and road friction.
+
+What every rung must do alike (handle, DOF, symmetry, straight running, static loads) is in
+test_contract.py.
+"""
 
 import numpy as np
 import pytest
 
 from conftest import steady_turn
 from fidelity import analytic as A
-from fidelity.kc import analytic_summary, run_kc
+from fidelity.constants import G
+from fidelity.kc import analytic_summary, rig_rungs, run_kc
 from fidelity.simulate import simulate
 from manoeuvres.step_steer import StepSteer
+from models import rungs
 
-G = 9.81
-RUNGS = ("roll_stiffness", "lumped_mass", "swing_arm", "linkage")
 HANDWHEEL_03G = 17.0     # deg: 0.31 g at 100 km/h on the sedan
+REFERENCE = rungs()[-1]  # the most detailed rung: the linkage
 
 
 def steady(result, key, after=4.6):
     return float(np.mean(result[key][result.time > after]))
 
 
-@pytest.mark.parametrize("rung", RUNGS)
-def test_static_loads_sum_to_weight(rung, derived):
-    _, r = steady_turn(rung, HANDWHEEL_03G)
-    total = sum(r[f"fz_{w}"][0] for w in ("fl", "fr", "rl", "rr"))
-    assert total == pytest.approx(derived.total_mass * G, rel=5e-4)
-    front = r["fz_fl"][0] + r["fz_fr"][0]
-    assert front / total == pytest.approx(derived.b / (derived.a + derived.b), rel=5e-3)
-
-
-@pytest.mark.parametrize("rung,dof", [("roll_stiffness", 12), ("lumped_mass", 14),
-                                      ("swing_arm", 14), ("linkage", 14)])
-def test_degrees_of_freedom_and_no_redundant_constraints(rung, dof):
-    # Body 6 + 4 spins + (2 axle rolls | 4 wheel travels); steering and drive are coupled.
-    _, r = steady_turn(rung, HANDWHEEL_03G)
-    assert r.meta["dof"] == dof
-    assert r.meta["redundant_constraints"] == 0
-
-
 def test_steady_state_at_03g_agrees_with_the_linkage(deck, derived):
-    results = {rung: steady_turn(rung, HANDWHEEL_03G)[1] for rung in RUNGS}
-    ref = results["linkage"]
+    results = {rung: steady_turn(rung, HANDWHEEL_03G)[1] for rung in rungs()}
+    ref = results[REFERENCE]
     assert steady(ref, "ay") == pytest.approx(0.3 * G, rel=0.1)
     for rung, r in results.items():
         assert r.ok, r.meta["message"]
@@ -69,33 +56,15 @@ def test_roll_differences_are_the_roll_centres(deck, derived):
     assert predicted > 1.08
 
 
-@pytest.mark.parametrize("rung", RUNGS)
-def test_straight_run_stays_in_lane(rung, deck):
-    r = simulate(deck, rung, StepSteer(handwheel_deg=0.0, end_s=10.0, hold_s=1.0))
-    assert r.ok
-    assert np.max(np.abs(r["y"])) < 0.1
-    assert steady(r, "vx", after=9.0) == pytest.approx(100 / 3.6, rel=0.01)
-
-
-@pytest.mark.parametrize("rung", ("lumped_mass", "swing_arm", "linkage"))
-def test_left_right_mirror(rung, deck):
-    m = StepSteer(handwheel_deg=25.0, end_s=2.5)
-    left = simulate(deck, rung, m)
-    right = simulate(deck, rung, m.mirrored())
-    for key in ("yaw_rate", "ay", "roll"):
-        scale = np.max(np.abs(left[key]))
-        np.testing.assert_allclose(right[key], -left[key], atol=1e-5 * scale)
-
-
 @pytest.fixture(scope="module")
 def rig(deck):
     return {rung: run_kc(deck, rung) for rung in ("swing_arm", "linkage")}
 
 
 @pytest.mark.parametrize("axle", ["front", "rear"])
-def test_kc_rig_on_linkage_matches_analytic_geometry(rig, deck, axle):
+def test_kc_rig_on_linkage_matches_analytic_geometry(rig, derived, axle):
     kc = rig["linkage"][axle].summary
-    an = analytic_summary(deck, axle)
+    an = analytic_summary(derived, axle)
     for key in ("wheel_rate_N_per_m", "motion_ratio", "roll_stiffness_Nm_per_rad",
                 "roll_centre_height_m", "camber_gain_deg_per_m"):
         assert kc[key] == pytest.approx(an[key], rel=0.02), key
@@ -120,7 +89,7 @@ def test_spring_free_length_from_the_deck_lifts_every_rung_alike(deck, derived):
     design = derived.front.spring_length_design + derived.front.spring_force_static / deck.front.spring_rate
     longer = replace(deck, front=replace(deck.front, spring_free_length=design + 0.010))
     pitch = {}
-    for rung in ("lumped_mass", "swing_arm", "linkage"):
+    for rung in rig_rungs(deck, derived):     # those with suspension travel
         r = simulate(longer, rung, StepSteer(handwheel_deg=0.0, end_s=0.2, hold_s=0.01))
         pitch[rung] = r["pitch"][0]
     # The loads stay (nearly) the same, so the spring settles at its old compression: 10 mm
@@ -130,7 +99,7 @@ def test_spring_free_length_from_the_deck_lifts_every_rung_alike(deck, derived):
         assert -value * deck.wheelbase == pytest.approx(lift, rel=0.05), rung
 
 
-@pytest.mark.parametrize("rung", RUNGS)
+@pytest.mark.parametrize("rung", rungs())
 def test_low_friction_road_caps_lateral_acceleration(rung, deck):
     from tyres.contact import FlatRoad
     mu = 0.3

@@ -5,11 +5,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-import exudyn as exu
-
 from fidelity.deck import Damper, load_deck
 from fidelity.derive import derive
-from fidelity.simulate import build, solver_settings, start_moving, static_equilibrium
+from fidelity.simulate import build, static_equilibrium
+from fidelity.solver import dynamic_settings
+from models import rungs
 
 # Why 3 %: the theory is quasi-static in the unsprung masses (wheel hop near 11 Hz), and the
 # spectrum of an 8 s record resolves 0.125 Hz before zero padding.
@@ -22,11 +22,11 @@ def undamped(deck):
                    rear=replace(deck.rear, damper=none))
 
 
-def theory(deck, rung):
+def theory(deck, vehicle):
     """Bounce and pitch frequencies [Hz] of the body on its ride rates (2 DOF)."""
     d = derive(deck)
     kz = deck.tyre.vertical_stiffness
-    if rung == "roll_stiffness":       # no suspension travel: the whole car on its tyres
+    if not vehicle.wheel_travel:       # no suspension travel: the whole car on its tyres
         m, cg = d.total_mass, d.cg
         k_f = k_r = 2 * kz
         iyy = d.sprung_inertia[1, 1] + sum(
@@ -45,25 +45,20 @@ def theory(deck, rung):
 
 def bounce(deck, rung, kick=0.05, end=8.0, step=0.005):
     SC, mbs, vehicle = build(rung, deck)
-    coords = static_equilibrium(mbs, vehicle)
-    start_moving(mbs, vehicle, coords, 20.0)
-    node = mbs.GetObject(vehicle.bChassis)["nodeNumber"]
-    vel = np.array(mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial))
-    vel[mbs.GetNodeODE2Index(node) + 2] += kick            # body heave velocity
-    mbs.systemData.SetODE2Coordinates_t(vel.tolist(), configuration=exu.ConfigurationType.Initial)
-    mbs.systemData.SetODE2Coordinates_t(vel.tolist(), configuration=exu.ConfigurationType.Current)
+    vehicle.start_rolling(mbs, static_equilibrium(mbs, vehicle), 20.0)
+    vehicle.kick_body(mbs, [0.0, 0.0, kick])            # body heave velocity
     z = []
 
     def pre_step(mbs, t):
-        z.append(float(mbs.GetNodeOutput(node, exu.OutputVariableType.Position)[2]))
+        z.append(vehicle.body_state(mbs).position[2])
         vehicle.inputs.drive_torque = 0.0
         vehicle.step(mbs, step)
         return True
 
     vehicle.step(mbs, step)
     mbs.SetPreStepUserFunction(pre_step)
-    mbs.SolveDynamic(solver_settings(end, step))
-    return np.array(z), step
+    mbs.SolveDynamic(dynamic_settings(end, step))
+    return np.array(z), step, vehicle
 
 
 def dominant_frequency(signal, step):
@@ -73,11 +68,11 @@ def dominant_frequency(signal, step):
     return np.fft.rfftfreq(n, step)[np.argmax(spectrum)]
 
 
-@pytest.mark.parametrize("rung", ["roll_stiffness", "lumped_mass", "swing_arm", "linkage"])
+@pytest.mark.parametrize("rung", rungs())
 def test_body_bounces_at_the_ride_frequency(rung):
     deck = undamped(load_deck("sedan"))
-    z, step = bounce(deck, rung)
+    z, step, vehicle = bounce(deck, rung)
     f = dominant_frequency(z, step)
-    expected = theory(deck, rung)
+    expected = theory(deck, vehicle)
     nearest = expected[np.argmin(np.abs(expected - f))]
     assert f == pytest.approx(nearest, rel=0.03), (f, expected)

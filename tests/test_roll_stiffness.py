@@ -7,11 +7,11 @@ import pytest
 
 from conftest import steady_turn
 from fidelity import analytic as A
+from fidelity.constants import G
 from fidelity.deck import load_deck
 from fidelity.simulate import simulate
 from manoeuvres.step_steer import StepSteer
 
-G = 9.81
 RUNG = "roll_stiffness"
 
 

@@ -202,8 +202,18 @@ class Wheel:
         mbs.SetObjectParameter(self.oSpinDamper, "stiffness", float(stiffness))
 
     def set_spin_rate(self, mbs, rate: float):
-        """Set the initial spin rate relative to the carrier [rad/s]."""
+        """Set the initial spin rate relative to the carrier [rad/s] (before assembly)."""
         mbs.SetNodeParameter(self.nSpin, "initialVelocities", [float(rate)])
+
+    def put_spin_rate(self, mbs, velocities, rate: float):
+        """Write the spin rate relative to the carrier [rad/s] into an assembled system's ODE2
+        `velocities` (a start state the caller then sets)."""
+        velocities[mbs.GetNodeODE2Index(self.nSpin)] = rate
+
+    def centre(self, mbs) -> list:
+        """Global wheel centre [m] at the current configuration."""
+        return mbs.GetObjectOutputBody(self.carrier, _OUT.Position, self.local_position,
+                                       configuration=exu.ConfigurationType.Current).tolist()
 
 
 class FialaTyre:
@@ -346,6 +356,32 @@ class FialaTyre:
             mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, 0.0])
             mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self._radial_offset])
         self._radial = (0.0, 0.0)
+
+    def rolling_radius(self, mbs) -> float:
+        """Radius the wheel rolls on without slip at its current height [m] (the loaded
+        radius, the unloaded one off the ground)."""
+        x, y, z = self.wheel.centre(mbs)
+        return min(self.params.unloaded_radius, z - self.road.height(x, y))
+
+    @property
+    def road_height(self) -> float:
+        """Height of the road under the wheel's design position [m]."""
+        return self._road_z
+
+    def stand_on_pad(self, mbs, stiffness: float):
+        """Replace the tyre by a vertical pad spring of `stiffness` [N/m] under the wheel centre,
+        free sideways so that the contact patch can scrub (a K&C rig's wheel pad)."""
+        mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, float(stiffness)])
+        mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, 0.0])
+
+    def set_pad(self, mbs, lift: float):
+        """Raise the pad so that the wheel centre sits `lift` [m] above its design height."""
+        z = self.wheel.design_centre[2] + lift - self._road_z
+        mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, z])
+
+    def pad_load(self, mbs) -> float:
+        """Vertical load the pad carries [N], > 0 pushing the wheel up."""
+        return -float(mbs.GetObjectOutput(self.oRadial, _OUT.Force)[2])
 
     def _add_radial_spring(self, mbs):
         x, y, z = self.wheel.design_centre

@@ -1,5 +1,5 @@
 """A single wheel under a quarter-car mass, free to move forward and up: the tyre element's
-test bench (rolling, braking to rest) without a vehicle around it."""
+test bench (rolling, braking to rest) without a vehicle around it, on the runner's solver."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -10,10 +10,10 @@ import exudyn as exu
 from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric, SensorBody, VObjectJointGeneric
 from exudyn.rigidBodyUtilities import RigidBodyInertia
 
+from fidelity.constants import G, GRAVITY
+from fidelity.solver import dynamic_settings, new_system
 from tyres.exudyn_element import FialaTyre, Wheel
 from tyres.fiala import FialaParameters
-
-G = 9.81
 
 
 @dataclass
@@ -42,13 +42,12 @@ def run_quarter_car(tyre: FialaParameters, speed: float, brake: float = 0.0, ste
     transient, implicit : bool
         Passed to the tyre element (see `FialaTyre`, `Wheel`).
     """
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
+    SC, mbs = new_system()
     z0 = tyre.unloaded_radius - mass * G / tyre.vertical_stiffness
     oGround = mbs.CreateGround()
     b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=mass, inertiaTensor=np.diag([10.0] * 3)),
                             referencePosition=[0, 0, z0], initialVelocity=[speed, 0, 0],
-                            gravity=[0, 0, -G])
+                            gravity=list(GRAVITY))
     mG = mbs.AddMarker(MarkerBodyRigid(bodyNumber=oGround, localPosition=[0, 0, z0]))
     mB = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))
     mbs.AddObject(ObjectJointGeneric(markerNumbers=[mG, mB], constrainedAxes=[0, 1, 0, 1, 1, 1],
@@ -72,14 +71,8 @@ def run_quarter_car(tyre: FialaParameters, speed: float, brake: float = 0.0, ste
     mbs.Assemble()
     pre_step(mbs, 0.0)     # loads at t = 0 for the initial accelerations
     spin.clear()
-    ss = exu.SimulationSettings()
-    ss.timeIntegration.endTime = end
-    ss.timeIntegration.numberOfSteps = int(round(end / step))
-    ss.timeIntegration.verboseMode = 0
-    ss.solution.file.write = False
-    ss.timeIntegration.newton.useModifiedNewton = True
     try:
-        mbs.SolveDynamic(ss)
+        mbs.SolveDynamic(dynamic_settings(end, step))
     except Exception:      # an explicit coupling may diverge: keep what was computed
         pass
     data = mbs.GetSensorStoredData(sV)

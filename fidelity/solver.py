@@ -1,0 +1,76 @@
+"""Solver settings and the static solve, in one place for the runner, the K&C rig and the
+quarter car: assembled systems in, settled systems or `SimulationFailed` out."""
+from __future__ import annotations
+
+import exudyn as exu
+
+DEFAULT_STEP = 0.005     # [s]
+
+
+class SimulationFailed(RuntimeError):
+    """A run that could not go on; the message says when and why."""
+
+
+def new_system():
+    """An empty Exudyn system: (SystemContainer, mbs). Keep the container alive with the mbs."""
+    SC = exu.SystemContainer()
+    return SC, SC.AddSystem()
+
+
+def dynamic_settings(end_time: float, step: float) -> exu.SimulationSettings:
+    """Generalized-alpha with modified Newton: the Jacobian is kept while it converges."""
+    ss = exu.SimulationSettings()
+    ss.timeIntegration.endTime = end_time
+    ss.timeIntegration.numberOfSteps = int(round(end_time / step))
+    ss.timeIntegration.verboseMode = 0
+    ss.timeIntegration.newton.useModifiedNewton = True
+    # The chassis' Euler-parameter mass matrix turns with yaw, so a Jacobian from the straight
+    # run slows convergence in a turn: renew it as soon as two iterations are not enough
+    # (measured: 5.9 -> about 2 iterations per step, 22x -> 26x real time).
+    ss.timeIntegration.newton.maxModifiedNewtonIterations = 2
+    ss.timeIntegration.newton.relativeTolerance = 1e-6
+    ss.timeIntegration.generalizedAlpha.spectralRadius = 0.8
+    ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ss.solution.file.write = False
+    return ss
+
+
+def static_settings(relative_tolerance: float = 1e-10,
+                    absolute_tolerance: float = 1e-8) -> exu.SimulationSettings:
+    """Full Newton in one load step; residuals are forces and moments [N, N m]."""
+    ss = exu.SimulationSettings()
+    ss.staticSolver.verboseMode = 0
+    ss.staticSolver.newton.relativeTolerance = relative_tolerance
+    ss.staticSolver.newton.absoluteTolerance = absolute_tolerance
+    ss.staticSolver.newton.maxIterations = 50
+    ss.staticSolver.numberOfLoadSteps = 1
+    ss.staticSolver.useLoadFactor = False
+    ss.solution.file.write = False
+    return ss
+
+
+def solve_static(mbs, settings: exu.SimulationSettings | None = None, what: str = "static equilibrium"):
+    """Solve the statics of an assembled `mbs`; raises `SimulationFailed` saying `what` failed."""
+    try:
+        ok = mbs.SolveStatic(settings or static_settings())
+    except Exception as exc:   # Exudyn raises on a singular or diverging Newton
+        raise SimulationFailed(f"{what} failed ({str(exc).splitlines()[0]})") from None
+    if not ok:
+        raise SimulationFailed(f"{what} did not converge")
+
+
+def current_coordinates(mbs):
+    """The ODE2 coordinates of the current configuration, as a numpy array."""
+    import numpy as np
+
+    return np.array(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current))
+
+
+def degrees_of_freedom(mbs) -> tuple:
+    """Degrees of freedom of the assembled system and its number of redundant constraints."""
+    try:
+        info = exu.ComputeSystemDegreeOfFreedom(mbs, verbose=False)
+        return int(info["degreeOfFreedom"]), int(info["redundantConstraints"])
+    except Exception:   # the count is a report, never a reason to lose the run
+        return None, None
