@@ -131,7 +131,7 @@ def _run(args) -> int:
 
     try:
         deck = load_deck(args.deck, _deck_overrides(args.deck_param))
-        derive(deck)       # the hardpoints must make a working linkage before anything runs
+        derived = derive(deck)   # the hardpoints must make a working linkage before anything runs
         manoeuvre = make(args.manoeuvre, _parse_params(args.param))
         chosen = _chosen_rungs(args.fidelity, rungs())
         if not 0.0 < args.road_mu <= 2.0:
@@ -146,7 +146,8 @@ def _run(args) -> int:
 
     out = args.out or Path("results") / deck.name / manoeuvre.name
     comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=_progress(args.quiet),
-                          road=FlatRoad(mu_scale=args.road_mu), transient_tyres=args.transient_tyres)
+                          road=FlatRoad(mu_scale=args.road_mu), transient_tyres=args.transient_tyres,
+                          derived=derived)
     written = write_outputs(comp, out)
     print(format_table(comp))
     print(f"\nwrote {len(written)} files to {out}/")

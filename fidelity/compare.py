@@ -63,13 +63,13 @@ def _is_number(v) -> bool:
 
 def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAULT_STEP,
                    progress: Callable[[str], None] | None = None, road=None,
-                   transient_tyres: bool = False) -> Comparison:
+                   transient_tyres: bool = False, derived: Derived | None = None) -> Comparison:
     """Simulate `manoeuvre` on each of `rungs`; a rung that fails leaves the others running.
 
     The reference the others are compared with is the most detailed rung that ran (the last of
     `models.rungs` among them: the linkage).
     """
-    derived = derive(deck)
+    derived = derived or derive(deck)
     comp = Comparison(deck=deck, derived=derived, manoeuvre=manoeuvre)
     for i, rung in enumerate(rungs, start=1):
         if progress:

@@ -13,11 +13,48 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
+
+XTOL = 1e-14     # [rad] root tolerance: far below anything a pose is read to
+
+
+def bracketed_root(f, a: float, b: float, fa: float, fb: float, xtol: float = XTOL,
+                   max_iterations: int = 200) -> float:
+    """Root of `f` between `a` and `b`, where `fa` = f(a) and `fb` = f(b) differ in sign.
+
+    The Illinois variant of regula falsi: the secant through the bracket's ends, with the
+    end that stays twice in a row given half its weight, so that both ends close in
+    (superlinear, about 1.44) and the root never leaves the bracket; a bisection whenever
+    two steps have not halved the bracket, so that a multiple root costs no more than
+    bisection does. Ends when the bracket is narrower than `xtol` or f is exactly zero.
+    """
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    if (fa > 0.0) == (fb > 0.0):
+        raise ValueError("bracketed_root: f(a) and f(b) must differ in sign")
+    widths = [abs(b - a)]
+    for _ in range(max_iterations):
+        stalled = len(widths) >= 3 and widths[-1] > 0.5 * widths[-3]
+        c = 0.5 * (a + b) if stalled else b - fb * (b - a) / (fb - fa)
+        if not (min(a, b) < c < max(a, b)):     # rounding at a vanishing bracket
+            c = 0.5 * (a + b)
+        fc = f(c)
+        if fc == 0.0:
+            return c
+        if (fc > 0.0) != (fb > 0.0):            # the root lies between c and b: a := b
+            a, fa = b, fb
+        else:                                   # a is kept again: halve its weight
+            fa *= 0.5
+        b, fb = c, fc
+        widths.append(abs(b - a))
+        if widths[-1] < xtol:
+            return b
+    raise ValueError("bracketed_root: no convergence")
 
 
 def _root_near(f, x0: float = 0.0, step: float = 0.01, limit: float = 0.8) -> float:
-    """Root of f nearest to x0: bracket by stepping outward on both sides, then Brent."""
+    """Root of f nearest to x0: bracket by stepping outward on both sides, then close in."""
     f0 = f(x0)
     if f0 == 0.0:
         return x0
@@ -27,8 +64,7 @@ def _root_near(f, x0: float = 0.0, step: float = 0.01, limit: float = 0.8) -> fl
             fx = f(x)
             if fx * f0 <= 0.0:
                 inner = x - step if x > x0 else x + step
-                lo, hi = sorted((inner, x))
-                return brentq(f, lo, hi, xtol=1e-14)
+                return bracketed_root(f, inner, x, f(inner), fx)
         k += 1
     raise ValueError("the linkage cannot reach this position")
 

@@ -65,3 +65,15 @@ def test_help_imports_no_numerics():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == ""
+
+
+def test_a_run_imports_no_scipy(tmp_path):
+    # scipy is kept for the metrics that need it (spectra); nothing on a run's path does now.
+    code = ("import sys\n"
+            "from fidelity.cli import main\n"
+            "from models import rungs\n"
+            f"code = main(['-q', '-f', rungs()[0], '-p', 'end_s=1', '--out', {str(tmp_path)!r}])\n"
+            "print(code, 'scipy' in sys.modules)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().splitlines()[-1] == "0 False"
