@@ -211,6 +211,7 @@ def _kc(args) -> int:
     from fidelity.deck import DeckError, load_deck
     from fidelity.derive import derive
     from fidelity.kc import Rig, format_kc_table, rig_rungs, run_kc, write_kc
+    from fidelity.solver import SimulationFailed
 
     try:
         deck = load_deck(args.deck)
@@ -222,12 +223,17 @@ def _kc(args) -> int:
     results = {}
     for rung, rig in rigs.items():
         print(f"K&C rig: {rung} ...", file=sys.stderr, flush=True)
-        results[rung] = run_kc(deck, derived=derived, rig=rig)
+        try:
+            results[rung] = run_kc(deck, derived=derived, rig=rig)
+        except SimulationFailed as exc:    # the other rungs' tables still come out
+            print(f"{PROG}: {rung} failed: {exc}", file=sys.stderr)
+    if not results:
+        return 1
     out = args.out or Path("results") / deck.name / "kc"
     written = write_kc(deck, derived, results, out)
     print(format_kc_table(deck, derived, results))
     print(f"\nwrote {len(written)} files to {out}/")
-    return 0
+    return 0 if len(results) == len(rigs) else 1
 
 
 # --------------------------------------------------------------------------- regress

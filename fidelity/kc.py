@@ -17,7 +17,7 @@ import numpy as np
 
 from fidelity.deck import Deck
 from fidelity.derive import Derived, derive
-from fidelity.solver import new_system, solve_static, static_settings
+from fidelity.solver import new_system, solve_static, start_from_current, static_settings
 from fidelity.vehicle import BuildOptions
 from models import builder, rungs
 from tyres.contact import FlatRoad, contact_kinematics
@@ -76,8 +76,6 @@ class Rig:
         `lateral[name]` [N] pushes that wheel's contact patch sideways (+y), as a cornering
         force would (applied at the wheel centre with its moment about the patch).
         """
-        import exudyn as exu
-
         mbs = self.mbs
         for name, tyre in self.vehicle.tyres.items():
             tyre.set_pad(mbs, travel.get(name, 0.0))
@@ -89,8 +87,7 @@ class Rig:
             wheel.torque[0] = radius * fy      # (P - C) x F with P - C = (0, 0, -radius)
             wheel.apply(mbs)
         solve_static(mbs, self.settings, what=f"K&C rig: static solve at travel {travel}")
-        coords = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
-        mbs.systemData.SetODE2Coordinates(coords, configuration=exu.ConfigurationType.Initial)
+        start_from_current(mbs)       # the next position starts from this one
         out = {}
         lengths = self.vehicle.spring_lengths(mbs)
         states = self.vehicle.wheel_states(mbs)

@@ -60,6 +60,12 @@ def solve_static(mbs, settings: exu.SimulationSettings | None = None, what: str 
         raise SimulationFailed(f"{what} did not converge")
 
 
+def start_from_current(mbs) -> None:
+    """Make the current configuration (a static solution) the next solve's initial one."""
+    coordinates = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
+    mbs.systemData.SetODE2Coordinates(coordinates, configuration=exu.ConfigurationType.Initial)
+
+
 def current_coordinates(mbs):
     """The ODE2 coordinates of the current configuration, as a numpy array."""
     import numpy as np
