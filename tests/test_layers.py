@@ -36,10 +36,12 @@ def test_the_import_check_sees_an_import():
 
 # Exudyn item indices are kept in attributes named like nSpin, oRadial, bChassis, mSpin, lDrive.
 INDEX_ATTRIBUTE = re.compile(r"\.[nombl][A-Z]\w*\b")
-# Another object's private attribute (tyre._road_z), not self's.
+# Another object's private attribute (tyre._road_z), not self's: the runner, the rigs and
+# the tests use what the parts offer (a module may still reach into its own classes).
 PRIVATE_ATTRIBUTE = re.compile(r"\b(?!self\b)[a-z_]\w*\._[a-z]\w*")
 OUTSIDE_PARTS = [p for pkg in ("fidelity", "manoeuvres", "benchmarks", "tests")
                  for p in sorted((ROOT / pkg).rglob("*.py"))]
+USERS_OF_PARTS = ("fidelity", "benchmarks", "tests")
 
 
 @pytest.mark.parametrize("path", OUTSIDE_PARTS, ids=lambda p: str(p.relative_to(ROOT)))
@@ -48,8 +50,9 @@ def test_nothing_outside_the_parts_reads_their_exudyn_indices(path):
         return
     text = path.read_text()
     assert not INDEX_ATTRIBUTE.findall(text), f"{path.relative_to(ROOT)}: {INDEX_ATTRIBUTE.findall(text)}"
-    private = [m for m in PRIVATE_ATTRIBUTE.findall(text) if not m.startswith("__")]
-    assert not private, f"{path.relative_to(ROOT)}: {private}"
+    if path.relative_to(ROOT).parts[0] in USERS_OF_PARTS:
+        private = [m for m in PRIVATE_ATTRIBUTE.findall(text) if not m.startswith("__")]
+        assert not private, f"{path.relative_to(ROOT)}: {private}"
 
 
 def test_help_imports_no_numerics():
