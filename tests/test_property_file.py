@@ -107,3 +107,59 @@ def test_yaml_errors(tmp_path):
         load_tyre(path)
     with pytest.raises(TyreFileError, match="cannot read"):
         load_tyre(tmp_path / "absent.tir")
+
+
+# --------------------------------------------------------------------------- combined slip
+# COMBINED_SLIP (project extension, [MODEL]; combined_slip in YAML): 'ELLIPSE' default, 'NONE'.
+
+def with_combined_slip(path, value):
+    text = path.read_text().replace("[DIMENSION]\n", f"COMBINED_SLIP = {value}\n[DIMENSION]\n")
+    path.write_text(text)
+    return path
+
+
+def test_shipped_tyre_limits_the_resultant():
+    assert load_tyre(DATA / "sedan_205_55R16.tir").combined_slip == "ELLIPSE"
+    assert load_tyre(DATA / "sedan_205_55R16.yaml").combined_slip == "ELLIPSE"
+
+
+@pytest.mark.parametrize("value,expected", [("'NONE'", "NONE"), ("'ELLIPSE'", "ELLIPSE"),
+                                            ("'none'", "NONE"), ("ellipse  $ comment", "ELLIPSE")])
+def test_combined_slip_read_from_tir(tmp_path, value, expected):
+    assert load_tyre(with_combined_slip(write_tir(tmp_path), value)).combined_slip == expected
+
+
+def test_combined_slip_defaults_to_ellipse(tmp_path):
+    assert load_tyre(write_tir(tmp_path)).combined_slip == "ELLIPSE"
+    path = tmp_path / "t.yaml"
+    path.write_text((DATA / "sedan_205_55R16.yaml").read_text().replace("combined_slip: ELLIPSE", ""))
+    assert load_tyre(path).combined_slip == "ELLIPSE"
+
+
+@pytest.mark.parametrize("value,expected", [("NONE", "NONE"), ("none", "NONE"), ("Ellipse", "ELLIPSE")])
+def test_combined_slip_read_from_yaml(tmp_path, value, expected):
+    path = tmp_path / "t.yaml"
+    path.write_text((DATA / "sedan_205_55R16.yaml").read_text()
+                    .replace("combined_slip: ELLIPSE", f"combined_slip: {value}"))
+    assert load_tyre(path).combined_slip == expected
+
+
+def test_bad_combined_slip_in_tir_names_file_key_and_choices(tmp_path):
+    path = with_combined_slip(write_tir(tmp_path), "'CIRCLE'")
+    with pytest.raises(TyreFileError) as err:
+        load_tyre(path)
+    message = str(err.value)
+    assert message == (f"{path}: COMBINED_SLIP: expected one of 'ELLIPSE', 'NONE', got 'CIRCLE'")
+    assert "\n" not in message
+
+
+@pytest.mark.parametrize("value,shown", [("circle", "'CIRCLE'"), ("off", "False"), ("1", "1")])
+def test_bad_combined_slip_in_yaml_names_file_key_and_choices(tmp_path, value, shown):
+    path = tmp_path / "t.yaml"
+    path.write_text((DATA / "sedan_205_55R16.yaml").read_text()
+                    .replace("combined_slip: ELLIPSE", f"combined_slip: {value}"))
+    with pytest.raises(TyreFileError) as err:
+        load_tyre(path)
+    message = str(err.value)
+    assert message == f"{path}: COMBINED_SLIP: expected one of 'ELLIPSE', 'NONE', got {shown}"
+    assert "\n" not in message

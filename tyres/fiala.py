@@ -12,6 +12,43 @@ Equations (DESIGN.md, "Fiala tyre"), with Cs = CSLIP, Ca = CALPHA, W = WIDTH:
 Road friction scales U *before* the critical slips are computed, so that the forces are
 continuous in slip for any road_mu.
 
+Combined slip (a project extension, not in ADAMS). The ADAMS Fiala computes Fx from kappa and
+Fy from alpha independently; they share only U through the combined slip S. So in braking or
+driving in a turn the resultant can exceed the road's friction, |F| > U Fz. The parameter
+``combined_slip`` (property-file key ``COMBINED_SLIP`` in ``[MODEL]``, ``combined_slip`` in
+the YAML form) chooses:
+
+* ``'ELLIPSE'`` (the default): friction-ellipse limit with Fx_max = Fy_max = U Fz (a circle).
+  With F = sqrt(Fx^2 + Fy^2) from steps 2 and 3, where F > U Fz both components and the
+  aligning moment are scaled by g = U Fz / F:
+
+      Fx <- g Fx,   Fy <- g Fy,   Mz <- g Mz,
+
+  so the resultant keeps its direction and lies on the circle |F| = U Fz. Where F <= U Fz
+  nothing is touched: pure slip (|Fx| < U Fz and |Fy| <= U Fz there by construction) and any
+  combination within the friction circle give bit for bit the ADAMS Fiala's numbers. g is
+  continuous (it is min(1, U Fz / F)), so the forces are continuous in kappa and alpha; g is
+  even in both, so Fx stays odd in kappa and Fy, Mz odd in alpha. Mz is scaled with Fy, i.e.
+  the pneumatic trail -Mz / Fy of the Fiala is kept: less lateral force at the same trail.
+* ``'NONE'``: the ADAMS Fiala as it is (resultant not limited).
+
+A comprehensive-slip formulation (one slip vector, e.g. the combined brush model) was not
+chosen: it changes the forces everywhere both slips are non-zero, also well inside the
+friction circle, and its pure longitudinal curve is not the Fiala's Cs kappa and hyperbola.
+
+The slope dFx/dkappa returned for the implicit spin coupling is the derivative of the returned
+Fx at frozen U (U's dependence on kappa through S is left out, as the unlimited model always
+has): below the limit Cs or U^2 Fz^2 / (4 kappa^2 Cs); on the limit, where Fy does not depend
+on kappa at frozen U,
+
+      dFx/dkappa = g (dFx/dkappa)_unlimited (Fy / F)^2   (>= 0),
+
+the slope of the scaled force (on the circle |Fx| grows only by turning the resultant away
+from Fy). The left-out term is (dU/dkappa) dFx/dU: of the order of (UMAX - UMIN) road_mu Fz,
+zero for S >= 1 or UMIN = UMAX, and otherwise lowering the slope (U falls as |kappa| grows);
+past the friction peak it makes the full slope negative, and with it the element's implicit
+spin damper. The slope at frozen U is >= the full one, on the stable side of the coupling.
+
 One scalar implementation in plain floats (`fiala_point`) serves the simulation's hot path,
 where a numpy call on four numbers costs more than the arithmetic; `fiala_forces` broadcasts
 that same function over arrays for rigs, plots and tests, so there is only one copy of the
@@ -73,6 +110,10 @@ class FialaParameters:
     calpha_load_exponent : float
         Optional load sensitivity of the cornering stiffness,
         Ca(Fz) = calpha (Fz / fz_nominal) ** exponent [-]. 0 (the ADAMS Fiala) keeps Ca constant.
+    combined_slip : str
+        ``'ELLIPSE'`` (default): limit the resultant of Fx and Fy to U Fz (module notes);
+        ``'NONE'``: the ADAMS Fiala, Fx and Fy independent. A project extension (key
+        ``COMBINED_SLIP``), not an ADAMS parameter.
     """
 
     unloaded_radius: float
@@ -89,9 +130,16 @@ class FialaParameters:
     cgamma: float = 0.0
     fz_nominal: float = 4000.0
     calpha_load_exponent: float = 0.0
+    combined_slip: str = "ELLIPSE"
 
     def __post_init__(self):
+        if not isinstance(self.combined_slip, str) or self.combined_slip not in COMBINED_SLIP_OPTIONS:
+            raise TyreParameterError(FILE_KEYS["combined_slip"],
+                                     f"one of {', '.join(repr(o) for o in COMBINED_SLIP_OPTIONS)}, "
+                                     f"got {self.combined_slip!r}")
         for f in fields(self):
+            if f.name == "combined_slip":
+                continue
             value = getattr(self, f.name)
             if not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise TyreParameterError(FILE_KEYS[f.name], "a finite number")
@@ -136,7 +184,11 @@ FILE_KEYS = {
     "cgamma": "CGAMMA",
     "fz_nominal": "FNOMIN",
     "calpha_load_exponent": "CALPHA_LOAD_EXPONENT",
+    "combined_slip": "COMBINED_SLIP",
 }
+
+# Values of ``combined_slip`` (COMBINED_SLIP in property files).
+COMBINED_SLIP_OPTIONS = ("ELLIPSE", "NONE")
 
 
 def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
@@ -161,7 +213,8 @@ def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
     fx, fy, mz : float
         Longitudinal force [N], lateral force [N], aligning moment [N m].
     dfx_dkappa : float
-        Slope of fx in kappa at this point [N] (for the implicit spin coupling).
+        Slope of the returned fx in kappa at this point [N], at frozen U (for the implicit
+        spin coupling; module notes).
     """
     if fz <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -192,6 +245,16 @@ def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
     else:
         fy = -math.copysign(ufz, alpha)
         mz = 0.0
+    if p.combined_slip == "ELLIPSE":
+        f2 = fx * fx + fy * fy
+        if f2 > ufz * ufz:
+            # Friction circle: scale the resultant back onto |F| = U Fz (module notes).
+            f = math.sqrt(f2)
+            g = ufz / f
+            dfx = g * dfx * (fy * fy / f2)
+            fx *= g
+            fy *= g
+            mz *= g
     return fx, fy, mz, dfx
 
 

@@ -3,6 +3,10 @@
 A ``.tir`` file is INI-like: ``[SECTION]`` headers, ``KEY = value`` lines, comments after ``!``
 or ``$``, quoted strings, and a ``(COMMENTS)`` block of free text. Values are given in the units
 of its ``[UNITS]`` section; everything returned here is SI.
+
+One key is a project extension that ADAMS does not have: ``COMBINED_SLIP`` in ``[MODEL]``
+(``combined_slip`` in YAML), ``'ELLIPSE'`` (default: the resultant of Fx and Fy limited to
+U Fz) or ``'NONE'`` (the ADAMS Fiala); see `tyres.fiala`. Its value is read case-insensitively.
 """
 from __future__ import annotations
 
@@ -53,6 +57,8 @@ _DEFAULTS = {"RELAX_LENGTH_X": 0.0, "RELAX_LENGTH_Y": 0.0, "CGAMMA": 0.0,
 # Sections whose KEY = value lines carry parameters of the tyre.
 _PARAMETER_SECTIONS = {"DIMENSION", "PARAMETER", "VERTICAL", "MODEL"}
 _KEY_TO_FIELD = {key: name for name, key in FILE_KEYS.items()}
+# Keys whose value is a word, not a number (project extensions; upper-cased when read).
+_WORD_KEYS = ("COMBINED_SLIP",)
 
 
 class TyreFileError(ValueError):
@@ -97,7 +103,7 @@ def load_tyre(path: str | Path) -> FialaParameters:
         raise TyreFileError(f"{path}: {exc}") from None
 
 
-def _parse_tir(path: Path, text: str) -> dict[str, float]:
+def _parse_tir(path: Path, text: str) -> dict[str, float | str]:
     raw: dict[str, tuple[str, str, int]] = {}   # KEY -> (section, value text, line number)
     section = None
     in_comment_block = False
@@ -140,6 +146,9 @@ def _parse_tir(path: Path, text: str) -> dict[str, float]:
 
     values = {}
     for key, (sec, value, number) in raw.items():
+        if key in _WORD_KEYS and sec in _PARAMETER_SECTIONS:
+            values[key] = _unquote(value).upper()     # checked by FialaParameters
+            continue
         if key not in _DIMENSIONS or sec not in _PARAMETER_SECTIONS:
             continue
         try:
@@ -164,7 +173,7 @@ def _parse_tir(path: Path, text: str) -> dict[str, float]:
     return values
 
 
-def _parse_yaml(path: Path, text: str) -> dict[str, float]:
+def _parse_yaml(path: Path, text: str) -> dict[str, float | str]:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
@@ -175,13 +184,17 @@ def _parse_yaml(path: Path, text: str) -> dict[str, float]:
     if fmt != "FIALA":
         raise TyreFileError(f"{path}: property_file_format: expected 'FIALA', got {fmt or 'nothing'!r}")
     values = {}
-    allowed = {k.lower(): k for k in _DIMENSIONS}
+    allowed = {k.lower(): k for k in (*_DIMENSIONS, *_WORD_KEYS)}
     for key, value in data.items():
         if key in ("property_file_format", "units", "description", "source"):
             continue
         if key not in allowed:
             raise TyreFileError(f"{path}: {key}: unknown key; expected one of "
                                 f"{', '.join(sorted(allowed))}")
+        if allowed[key] in _WORD_KEYS:
+            # A word (checked by FialaParameters); YAML's bools (off, no) pass through as such.
+            values[allowed[key]] = value.upper() if isinstance(value, str) else value
+            continue
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise TyreFileError(f"{path}: {key}: expected a number (SI units), got {value!r}")
         values[allowed[key]] = float(value)

@@ -1,6 +1,7 @@
 # 205/55 R16 91V class passenger-car tyre, 2.2 bar, Fiala handling model.
 # The same tyre as sedan_205_55R16.tir, in SI units; the reasons for each value are there.
 property_file_format: FIALA
+combined_slip: ELLIPSE        # project extension (not ADAMS): resultant limited to U Fz; NONE = ADAMS Fiala
 unloaded_radius: 0.316        # m
 width: 0.205                  # m
 vertical_stiffness: 220000.0  # N/m
