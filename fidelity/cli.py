@@ -109,8 +109,11 @@ def _add_run(sub) -> None:
                    help=f"comma-separated rungs or 'all' (available: {', '.join(rungs())})")
     p.add_argument("--deck-param", action="append", metavar="KEY.PATH=VALUE", default=[],
                    help="override a deck value before validation (e.g. body.mass=1600)")
+    p.add_argument("--road", default="dry", metavar="SURFACE",
+                   help="dry, wet, snow, ice, mu:VALUE, split:MU_LEFT,MU_RIGHT or a road .yaml "
+                        "(default dry)")
     p.add_argument("--road-mu", type=float, default=1.0, metavar="MU",
-                   help="road friction scale on the tyres' UMIN/UMAX (default 1: dry)")
+                   help="scale on the road's friction (default 1)")
     p.add_argument("--transient-tyres", action="store_true",
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
@@ -125,6 +128,7 @@ def _run(args) -> int:
     from fidelity.compare import format_table, run_comparison, write_outputs
     from fidelity.deck import DeckError, load_deck
     from fidelity.derive import derive
+    from fidelity.roads import road
     from fidelity.solver import DEFAULT_STEP
     from manoeuvres import make
     from models import rungs
@@ -136,18 +140,16 @@ def _run(args) -> int:
         chosen = _chosen_rungs(args.fidelity, rungs())
         if not 0.0 < args.road_mu <= 2.0:
             raise UserError(f"--road-mu {args.road_mu}: expected 0 < mu <= 2")
+        surface = road(args.road, args.road_mu)
         step = DEFAULT_STEP if args.step is None else args.step
         if not 0.0 < step <= 0.02:
             raise UserError(f"--step {step}: expected 0 < step <= 0.02 s")
     except (DeckError, ValueError) as exc:
         return _fail(str(exc))
 
-    from tyres.contact import FlatRoad
-
     out = args.out or Path("results") / deck.name / manoeuvre.name
     comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=_progress(args.quiet),
-                          road=FlatRoad(mu_scale=args.road_mu), transient_tyres=args.transient_tyres,
-                          derived=derived)
+                          road=surface, transient_tyres=args.transient_tyres, derived=derived)
     written = write_outputs(comp, out)
     print(format_table(comp))
     print(f"\nwrote {len(written)} files to {out}/")

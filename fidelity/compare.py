@@ -89,7 +89,8 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
                 values = manoeuvre.metrics(result, deck, derived)
             except Exception as exc:
                 result.meta.setdefault("message", f"metrics failed: {exc}")
-        values = {k: float(v) for k, v in values.items()}
+        # Numbers as floats; a verdict-like metric ("understeer") stays a string.
+        values = {k: (v if isinstance(v, str) else float(v)) for k, v in values.items()}
         values["wall_time_s"] = float(result.meta.get("wall_time_s", 0.0))
         values["real_time_factor"] = float(result.meta.get("real_time_factor", 0.0))
         if result.meta.get("dof") is not None:
@@ -97,6 +98,8 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
         values["status"] = result.meta.get("status", "failed")
         if result.meta.get("message"):
             values["message"] = result.meta["message"]
+        if result.meta.get("verdict"):
+            values["verdict"] = result.meta["verdict"]
         comp.metrics[rung] = values
         if progress:
             status = ("done" if result.ok else f"FAILED: {result.meta.get('message')}")
@@ -168,4 +171,6 @@ def format_table(comp: Comparison) -> str:
     for r in rungs:
         if comp.metrics[r].get("status") != "ok":
             lines.append(f"{r}: FAILED - {comp.metrics[r].get('message', 'no message')}")
+        elif comp.metrics[r].get("verdict"):
+            lines.append(f"{r}: ended {comp.metrics[r]['verdict']}")
     return "\n".join(lines)

@@ -170,6 +170,14 @@ class Deck:
         ``spool`` or ``open``.
     transmission_inertia : float
         Of the dummy transmission part [kg m^2].
+    max_drive_torque : float
+        Wide-open-throttle torque at the driven wheels, all together [N m] (the gear the
+        manoeuvres drive in).
+    max_power : float
+        Engine power at the wheels [W]: above max_power / max_drive_torque of wheel speed the
+        torque falls as power / wheel speed.
+    overrun_torque : float
+        Engine braking at the wheels with the throttle closed [N m], >= 0.
     brake_torque_per_pedal : float
         Total brake torque at full pedal (pedal 1) [N m].
     brake_front_fraction : float
@@ -197,6 +205,9 @@ class Deck:
     driven_axle: str
     differential: str
     transmission_inertia: float
+    max_drive_torque: float
+    max_power: float
+    overrun_torque: float
     brake_torque_per_pedal: float
     brake_front_fraction: float
     tyre: FialaParameters
@@ -358,7 +369,8 @@ class _Reader:
         steering = self.section(data["steering"], "steering", ("ratio", "rack_gain"),
                                 ("column_inertia",))
         drive = self.section(data["driveline"], "driveline", ("driven_axle", "differential"),
-                             ("transmission_inertia",))
+                             ("transmission_inertia", "max_drive_torque", "max_power",
+                              "overrun_torque"))
         brakes = self.section(data["brakes"], "brakes", ("torque_per_pedal", "front_fraction"))
         tyre_file, tyre = self.tyre(data["tyre"])
         ballast = tuple(self.ballast(item, f"ballast[{i}]")
@@ -380,6 +392,13 @@ class _Reader:
             differential=self.choice(drive, "differential", "driveline", ("spool", "open")),
             transmission_inertia=self.number(drive, "transmission_inertia", "driveline", low=0.0,
                                              strict_low=True, default=0.5),
+            # Defaults: a 110 kW petrol sedan in second gear (the sedan deck states them).
+            max_drive_torque=self.number(drive, "max_drive_torque", "driveline", low=0.0,
+                                         strict_low=True, high=2e4, default=1500.0),
+            max_power=self.number(drive, "max_power", "driveline", low=0.0, strict_low=True,
+                                  high=2e6, default=100e3),
+            overrun_torque=self.number(drive, "overrun_torque", "driveline", low=0.0, high=1e4,
+                                       default=250.0),
             brake_torque_per_pedal=self.number(brakes, "torque_per_pedal", "brakes", low=0.0),
             brake_front_fraction=self.number(brakes, "front_fraction", "brakes", low=0.0, high=1.0),
             tyre=tyre, tyre_file=tyre_file, vehicle_width=width, ballast=ballast,

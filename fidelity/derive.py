@@ -78,7 +78,13 @@ class Derived:
     brake_capacity : dict
         Brake torque per wheel at full pedal [N m].
     understeer_gradient : float
-        Bicycle-model K = (m / L) (b / Cf - a / Cr) [rad per m/s^2].
+        Bicycle-model K = (m / L) (b / Cf - a / Cr) [rad per m/s^2] (the lecture's).
+    pneumatic_trail : float
+        The tyre's at small slip [m]: WIDTH / 3 for the Fiala tyre (its Mz = Fy W / 3 there).
+    understeer_gradient_trail : float
+        K with the axles' forces acting the trail behind the contact patches,
+        (m / L) ((b + t) / Cf - (a - t) / Cr) [rad per m/s^2]: what the tyres really give,
+        and what a driver model should expect.
     """
 
     total_mass: float
@@ -96,6 +102,8 @@ class Derived:
     driven_wheels: tuple
     brake_capacity: dict
     understeer_gradient: float
+    pneumatic_trail: float
+    understeer_gradient_trail: float
     front: AxleDerived
     rear: AxleDerived
     linkage_steering_ratio: float   # hand wheel / road wheel of the linkage (rack gain, arms)
@@ -138,6 +146,9 @@ class Derived:
             "driven_wheels": list(self.driven_wheels),
             "brake_capacity_Nm": self.brake_capacity,
             "understeer_gradient_deg_per_g": math.degrees(self.understeer_gradient) * G,
+            "pneumatic_trail_m": self.pneumatic_trail,
+            "understeer_gradient_with_trail_deg_per_g":
+                math.degrees(self.understeer_gradient_trail) * G,
             "linkage_steering_ratio": self.linkage_steering_ratio,
             "front": axle(self.front), "rear": axle(self.rear),
         }
@@ -178,6 +189,9 @@ def derive(deck: Deck) -> Derived:
     front = _axle(deck, "front", 0.5 * (loads["fl"] + loads["fr"]))
     rear = _axle(deck, "rear", 0.5 * (loads["rl"] + loads["rr"]))
     K = understeer_gradient(total, a, b, front.cornering_stiffness, rear.cornering_stiffness)
+    trail = deck.tyre.width / 3.0
+    K_trail = understeer_gradient(total, a, b, front.cornering_stiffness,
+                                  rear.cornering_stiffness, trail)
     linkage = DoubleWishbone(deck.front.hardpoints, deck.front.static_camber_deg,
                              deck.front.static_toe_deg)
     steer_per_rack_travel = steer_per_rack(linkage)
@@ -201,7 +215,8 @@ def derive(deck: Deck) -> Derived:
                    driven_wheels=driven,
                    brake_capacity={"fl": brake_front, "fr": brake_front, "rl": brake_rear,
                                    "rr": brake_rear},
-                   understeer_gradient=K, front=front, rear=rear, linkage_steering_ratio=ratio,
+                   understeer_gradient=K, pneumatic_trail=trail, understeer_gradient_trail=K_trail,
+                   front=front, rear=rear, linkage_steering_ratio=ratio,
                    rack_direction=float(np.sign(steer_per_rack_travel)))
 
 

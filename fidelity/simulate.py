@@ -17,7 +17,8 @@ from fidelity.deck import Deck
 from fidelity.derive import Derived, derive
 from fidelity.results import Recorder, Result
 from fidelity.solver import (DEFAULT_STEP, SimulationFailed, current_coordinates,
-                             degrees_of_freedom, dynamic_settings, new_system, solve_static)
+                             degrees_of_freedom, dynamic_settings, new_system, quiet_solver,
+                             solve_static)
 from fidelity.vehicle import BuildOptions, Vehicle
 from models import builder
 
@@ -74,17 +75,27 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     -------
     Result
         Always; ``meta["status"]`` is ``failed`` with a message when the run stopped early
-        (divergence, rollover, spin), with the channels computed until then.
+        (divergence, rollover, spin), with the channels computed until then;
+        ``meta["verdict"]`` says when and why the manoeuvre ended the run early ("stopped",
+        "left the lane"), '' when it ran to its end.
     """
     wall0 = _time.perf_counter()
     meta = {"rung": rung, "deck": deck.name, "manoeuvre": manoeuvre.name,
-            "params": dict(manoeuvre.params), "step_s": step, "status": "ok", "message": ""}
+            "params": dict(manoeuvre.params), "step_s": step, "status": "ok", "message": "",
+            "verdict": ""}
+    from tyres.contact import FlatRoad
+
+    road = road if road is not None else FlatRoad()
+    if hasattr(manoeuvre, "surface"):
+        road = manoeuvre.surface(road)
     SC, mbs, vehicle = build(rung, deck, derived, road, BuildOptions(transient_tyres=transient_tyres))
     meta["dof"], meta["redundant_constraints"] = degrees_of_freedom(mbs)
+    meta["steering_ratio"] = vehicle.steering_ratio
     recorder = Recorder(int(round(manoeuvre.end_time / step)) + 1)
     try:
         vehicle.start_rolling(mbs, static_equilibrium(mbs, vehicle), manoeuvre.initial_speed)
-        failure, solve_time = _run(mbs, vehicle, manoeuvre, step, recorder)
+        failure, verdict, solve_time = _run(mbs, vehicle, manoeuvre, step, recorder)
+        meta["verdict"] = verdict
     except SimulationFailed as exc:
         failure, solve_time = [str(exc)], 0.0
     wall = _time.perf_counter() - wall0
@@ -97,24 +108,30 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     return Result(recorder.channels(), meta)
 
 
-def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> tuple[list, float]:
+def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> tuple[list, str, float]:
     """The dynamic run: the driver and the tyres in the step function, every step recorded.
 
-    Returns what went wrong (empty when nothing did) and the solver's wall time [s].
+    Returns what went wrong (empty when nothing did), the manoeuvre's verdict if it ended the
+    run early ('' if not) and the solver's wall time [s].
     """
     drive = manoeuvre.driver(vehicle)
-    failure = []
+    judge = getattr(manoeuvre, "verdict", None)
+    failure, verdicts = [], []
 
     def pre_step(mbs, t_end):
         t = t_end - step          # the state read here is the one at the start of the step
         channels = body_channels(vehicle, mbs, t)
         problem = _check(channels)
+        verdict = "" if problem or judge is None else judge(t, channels)
         if not problem:
             drive(t, channels)
         vehicle.step(mbs, step)   # tyres evaluated at this state: their channels belong to t
         recorder.append(add_tyres_and_inputs(channels, vehicle))
         if problem:
             failure.append(f"t = {t:.3f} s: {problem}")
+            return False
+        if verdict:
+            verdicts.append(f"t = {t:.3f} s: {verdict}")
             return False
         return True
 
@@ -124,19 +141,20 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     mbs.SetPreStepUserFunction(pre_step)
     solve0 = _time.perf_counter()
     try:
-        mbs.SolveDynamic(dynamic_settings(manoeuvre.end_time, step))
+        with quiet_solver():
+            mbs.SolveDynamic(dynamic_settings(manoeuvre.end_time, step))
     except Exception as exc:  # the solver raises on Newton failure or NaN
         t_fail = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
         failure.append(f"t = {t_fail:.3f} s: the solver diverged ({str(exc).splitlines()[0]})")
     solve_time = _time.perf_counter() - solve0
-    if not failure:
+    if not failure and not verdicts:
         last = body_channels(vehicle, mbs, manoeuvre.end_time)
         problem = _check(last)
         if problem:
             failure.append(f"t = {manoeuvre.end_time:.3f} s: {problem}")
         vehicle.step(mbs, step)   # the tyres at the final state (nothing is solved after)
         recorder.append(add_tyres_and_inputs(last, vehicle))
-    return failure, solve_time
+    return failure, (verdicts[0] if verdicts else ""), solve_time
 
 
 def _check(ch: dict) -> str:

@@ -2,6 +2,8 @@
 quarter car: assembled systems in, settled systems or `SimulationFailed` out."""
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import exudyn as exu
 
 DEFAULT_STEP = 0.005     # [s]
@@ -15,6 +17,19 @@ def new_system():
     """An empty Exudyn system: (SystemContainer, mbs). Keep the container alive with the mbs."""
     SC = exu.SystemContainer()
     return SC, SC.AddSystem()
+
+
+@contextmanager
+def quiet_solver():
+    """Exudyn's console warnings off for a solve: on runs of more than a minute it warns that
+    "memory allocations ... may be due to user functions", which is our step function by
+    design and tells a user nothing; errors still raise."""
+    before = exu.config.suppressWarnings
+    exu.config.suppressWarnings = True
+    try:
+        yield
+    finally:
+        exu.config.suppressWarnings = before
 
 
 def dynamic_settings(end_time: float, step: float) -> exu.SimulationSettings:

@@ -9,6 +9,8 @@ from importlib import import_module
 
 # name -> "module:class"
 CATALOGUE: dict[str, str] = {
+    "constant_radius": "manoeuvres.constant_radius:ConstantRadius",
+    "lane_change": "manoeuvres.lane_change:LaneChange",
     "step_steer": "manoeuvres.step_steer:StepSteer",
 }
 

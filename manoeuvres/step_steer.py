@@ -2,71 +2,44 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 from fidelity.constants import G
-from manoeuvres.driver import SpeedController, kmh, ramp_step
+from manoeuvres.base import Manoeuvre, param
+from manoeuvres.controllers import SpeedController
+from manoeuvres.inputs import ramp_step
 
 
 @dataclass(frozen=True)
-class StepSteer:
-    """Hand-wheel step at constant speed, held, then returned.
-
-    Parameters
-    ----------
-    speed_kmh : float
-        Speed, held by the speed controller [km/h].
-    handwheel_deg : float
-        Step amplitude [deg], > 0 left.
-    start_s : float
-        Time the steer ramp begins [s].
-    ramp_s : float
-        Ramp duration [s] (ISO 7401: 0.1-0.2 s).
-    hold_s : float
-        Time at full input [s] (the lecture: 4.5 s).
-    end_s : float
-        Simulated time [s].
-    """
+class StepSteer(Manoeuvre):
+    """Hand-wheel step at constant speed, held, then returned (the lecture: 20-90 deg at
+    100 km/h, held 4.5 s)."""
 
     name = "step_steer"
-    speed_kmh: float = 100.0
-    handwheel_deg: float = 20.0
-    start_s: float = 0.5
-    ramp_s: float = 0.15
-    hold_s: float = 4.5
-    end_s: float = 6.0
+    speed_kmh: float = param(100.0, "km/h", "speed, held by the speed controller", low=0.0,
+                             low_open=True, high=300.0)
+    handwheel_deg: float = param(20.0, "deg", "step amplitude, > 0 left", low=-720.0,
+                                 high=720.0, mirror=True)
+    start_s: float = param(0.5, "s", "time the steer ramp begins", low=0.0)
+    ramp_s: float = param(0.15, "s", "ramp duration (ISO 7401: 0.1-0.2 s)", low=0.0,
+                          low_open=True)
+    hold_s: float = param(4.5, "s", "time at full input", low=0.0, low_open=True)
+    end_s: float = param(6.0, "s", "simulated time", low=0.0, low_open=True, high=600.0)
 
-    @classmethod
-    def from_params(cls, params: dict) -> "StepSteer":
-        known = {f.name for f in fields(cls)}
-        for key, value in params.items():
-            if key not in known:
-                raise ValueError(f"step_steer: unknown parameter {key!r}; expected one of "
-                                 f"{', '.join(sorted(known))}")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"step_steer: {key}: expected a number, got {value!r}")
-        m = cls(**{k: float(v) for k, v in params.items()})
-        if m.speed_kmh <= 0 or m.ramp_s <= 0 or m.hold_s <= 0 or m.end_s <= m.start_s + m.ramp_s:
-            raise ValueError("step_steer: expected speed_kmh > 0, ramp_s > 0, hold_s > 0 and "
-                             "end_s after the ramp")
-        return m
-
-    @property
-    def params(self) -> dict:
-        return asdict(self)
+    def check(self) -> None:
+        if self.end_s <= self.start_s + self.ramp_s:
+            raise ValueError("step_steer: end_s: expected a time after the ramp "
+                             f"(start_s + ramp_s = {self.start_s + self.ramp_s:g} s)")
 
     @property
     def initial_speed(self) -> float:
-        return kmh(self.speed_kmh)
+        return self.speed_kmh / 3.6
 
     @property
     def end_time(self) -> float:
         return self.end_s
-
-    def mirrored(self) -> "StepSteer":
-        return StepSteer(**{**self.params, "handwheel_deg": -self.handwheel_deg})
 
     def driver(self, vehicle):
         d = vehicle.derived

@@ -78,6 +78,11 @@ driveline:
   driven_axle: front
   differential: open
   transmission_inertia: 0.5 # kg m^2, the dummy transmission part
+  # A 2.0 l, 110 kW petrol engine in second gear (overall ratio about 8, 90 % efficiency):
+  # about 200 N m x 8 x 0.9 at the wheels; typical values, not those of one car.
+  max_drive_torque: 1500.0  # N m at the driven wheels, wide open throttle
+  max_power: 100000.0       # W at the wheels
+  overrun_torque: 250.0     # N m at the wheels, engine braking with the throttle closed
 
 brakes:
   torque_per_pedal: 6000.0  # N m in all at full pedal: enough to lock all four wheels

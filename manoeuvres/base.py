@@ -1,0 +1,118 @@
+"""What every manoeuvre is: typed parameters with units and limits, a start, a driver, an early
+verdict and metrics.
+
+A manoeuvre is a frozen dataclass deriving from `Manoeuvre` whose fields are its parameters,
+each declared with `param` (default, unit, what it is, the range a value must lie in). The
+runner (`fidelity.simulate`) reads ``initial_speed`` and ``end_time``, calls
+``driver(vehicle)`` once and the driver it returns every step, and ``verdict(t, channels)``
+every step: a non-empty verdict ("left the lane", "stopped") ends the run early and is
+reported with the metrics. A manoeuvre supplies the path and the inputs; the controllers in
+`manoeuvres.controllers` drive.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import MISSING, asdict, dataclass, field, fields, replace
+
+
+def param(default: float, unit: str, doc: str, low: float | None = None,
+          high: float | None = None, low_open: bool = False, mirror: bool = False):
+    """A manoeuvre parameter: a dataclass field carrying its unit, meaning and valid range.
+
+    Parameters
+    ----------
+    default : float
+        Value when the user gives none.
+    unit : str
+        Its unit, as in the parameter's name (``km/h``, ``deg``, ``s``, ``-``).
+    doc : str
+        What it is, one line (shown by ``compare-fidelity -m NAME --help``).
+    low, high : float, optional
+        Range a value must lie in; `low_open` excludes `low` itself.
+    mirror : bool
+        The parameter changes sign when the manoeuvre is run to the other side.
+    """
+    return field(default=default, metadata={"unit": unit, "doc": doc, "low": low, "high": high,
+                                            "low_open": low_open, "mirror": mirror})
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """Base of every manoeuvre (subclasses are frozen dataclasses of `param` fields)."""
+
+    name = "manoeuvre"
+
+    @classmethod
+    def from_params(cls, params: dict) -> "Manoeuvre":
+        """An instance from user parameters, each checked for name, type and range.
+
+        Raises
+        ------
+        ValueError
+            ``"<manoeuvre>: <parameter>: expected ..."`` naming the first bad one.
+        """
+        known = {f.name: f for f in fields(cls)}
+        for key, value in params.items():
+            if key not in known:
+                raise ValueError(f"{cls.name}: unknown parameter {key!r}; expected one of "
+                                 f"{', '.join(sorted(known))}")
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{cls.name}: {key}: expected a number, got {value!r}")
+            meta = known[key].metadata
+            low, high = meta.get("low"), meta.get("high")
+            if low is not None and (value <= low if meta.get("low_open") else value < low):
+                raise ValueError(f"{cls.name}: {key}: expected a number "
+                                 f"{'>' if meta.get('low_open') else '>='} {low:g} "
+                                 f"{meta['unit']}, got {value!r}")
+            if high is not None and value > high:
+                raise ValueError(f"{cls.name}: {key}: expected a number <= {high:g} "
+                                 f"{meta['unit']}, got {value!r}")
+        made = cls(**{k: float(v) for k, v in params.items()})
+        made.check()
+        return made
+
+    def check(self) -> None:
+        """Relations between parameters (raise ValueError naming them); none by default."""
+
+    @classmethod
+    def describe(cls) -> list[tuple[str, float, str, str]]:
+        """(name, default, unit, meaning) of every parameter, for help texts."""
+        return [(f.name, f.default if f.default is not MISSING else math.nan,
+                 f.metadata.get("unit", ""), f.metadata.get("doc", "")) for f in fields(cls)]
+
+    @property
+    def params(self) -> dict:
+        return asdict(self)
+
+    def mirrored(self) -> "Manoeuvre":
+        """The same manoeuvre to the other side."""
+        return replace(self, **{f.name: -getattr(self, f.name) for f in fields(self)
+                                if f.metadata.get("mirror")})
+
+    # What the runner reads; subclasses define these.
+    @property
+    def initial_speed(self) -> float:
+        """Forward speed at the start [m/s] (runs start straight, at rest on the tyres)."""
+        raise NotImplementedError
+
+    @property
+    def end_time(self) -> float:
+        """Simulated time [s] unless the verdict ends the run before."""
+        raise NotImplementedError
+
+    def driver(self, vehicle):
+        """A function ``drive(t, channels)`` that sets ``vehicle.inputs`` for the step."""
+        raise NotImplementedError
+
+    def surface(self, road):
+        """The road this manoeuvre runs on, given the user's (`tyres.contact.Road`): the same
+        by default; a mu-split test puts its low-friction side next to it."""
+        return road
+
+    def verdict(self, t: float, channels: dict) -> str:
+        """Why the run should end now ("stopped", "left the lane"), or '' to go on."""
+        return ""
+
+    def metrics(self, result, deck, derived) -> dict:
+        """Metric name (with unit) -> value, from a `fidelity.results.Result`."""
+        raise NotImplementedError

@@ -1,0 +1,127 @@
+"""Steady-state circular driving on a constant radius (ISO 4138 method 1; the lecture's 33 m
+circle): the path follower holds the circle while the speed is raised slowly to the limit.
+
+The run starts straight at the start speed, turns onto the circle and settles, then the
+speed target rises at a constant rate (quasi-steady: 0.2 m/s^2 is 2 % of g). The limit is
+reached when the car can no longer hold the circle (it runs wide by `limit_error_m`: limit
+understeer) or its sideslip grows past `limit_sideslip_deg` (limit oversteer); the run ends
+there with that verdict. Gradients are fitted over the linear range, |ay| <= 4 m/s^2.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fidelity.constants import G
+from manoeuvres import metrics as M
+from manoeuvres.base import Manoeuvre, param
+from manoeuvres.controllers import PathFollower, SpeedController
+from manoeuvres.paths import circle, concatenate, line
+
+LINEAR_AY = 4.0        # [m/s^2] ISO 4138's linear range for the gradients
+RUN_IN = 2.0           # [m] of straight before the circle
+
+
+@dataclass(frozen=True)
+class ConstantRadius(Manoeuvre):
+    """Constant radius, speed raised slowly until the limit."""
+
+    name = "constant_radius"
+    radius_m: float = param(33.0, "m", "circle radius, > 0 turning left", low=-1e4, high=1e4,
+                            mirror=True)
+    speed_start_kmh: float = param(20.0, "km/h", "speed on entering the circle", low=5.0,
+                                   high=150.0)
+    speed_end_kmh: float = param(120.0, "km/h", "speed the ramp aims at (the limit comes first)",
+                                 low=5.0, high=250.0)
+    accel_m_s2: float = param(0.2, "m/s^2", "rate the speed target rises at", low=0.0,
+                              low_open=True, high=2.0)
+    settle_s: float = param(8.0, "s", "time on the circle at the start speed", low=0.0)
+    limit_error_m: float = param(1.5, "m", "running this far wide of the circle is the limit",
+                                 low=0.1)
+    limit_sideslip_deg: float = param(10.0, "deg", "sideslip past this is the limit (spin)",
+                                      low=1.0, high=60.0)
+
+    def check(self) -> None:
+        if abs(self.radius_m) < 5.0:
+            raise ValueError("constant_radius: radius_m: expected |radius| >= 5 m")
+        if self.speed_end_kmh <= self.speed_start_kmh:
+            raise ValueError("constant_radius: speed_end_kmh: expected more than speed_start_kmh")
+
+    @property
+    def initial_speed(self) -> float:
+        return self.speed_start_kmh / 3.6
+
+    @property
+    def ramp_start(self) -> float:
+        """Time the speed ramp begins [s]."""
+        return self.settle_s
+
+    @property
+    def end_time(self) -> float:
+        return self.settle_s + (self.speed_end_kmh - self.speed_start_kmh) / 3.6 / self.accel_m_s2
+
+    def target_speed(self, t: float) -> float:
+        """Speed target [m/s] at time t."""
+        v0, v1 = self.speed_start_kmh / 3.6, self.speed_end_kmh / 3.6
+        return min(v1, v0 + self.accel_m_s2 * max(0.0, t - self.ramp_start))
+
+    def path(self):
+        """A short straight into the circle (the car starts straight), then enough laps."""
+        v_mean = 0.5 * (self.speed_start_kmh + self.speed_end_kmh) / 3.6
+        laps = 1.0 + v_mean * self.end_time / (2.0 * math.pi * abs(self.radius_m))
+        return concatenate(line(RUN_IN), circle(self.radius_m, laps=laps, start=(RUN_IN, 0.0)))
+
+    def driver(self, vehicle):
+        d = vehicle.derived
+        speed = SpeedController(d.total_mass, vehicle.deck.tyre.unloaded_radius)
+        follow = PathFollower(self.path(), vehicle.deck.wheelbase, d.understeer_gradient_trail,
+                              vehicle.steering_ratio)
+
+        def drive(t, ch):
+            vehicle.inputs.handwheel = follow.handwheel(t, ch)
+            vehicle.inputs.drive_torque = speed.torque(t, self.target_speed(t), ch["vx"])
+        return drive
+
+    def verdict(self, t: float, ch: dict) -> str:
+        if t < self.ramp_start:
+            return ""
+        if abs(ch["sideslip"]) > math.radians(self.limit_sideslip_deg):
+            return "limit: oversteer (sideslip past the limit)"
+        # Distance outside the circle (its centre is beside the end of the run-in).
+        wide = math.hypot(ch["x"] - RUN_IN, ch["y"] - self.radius_m) - abs(self.radius_m)
+        if wide > self.limit_error_m:
+            return "limit: understeer (ran wide of the circle)"
+        return ""
+
+    def metrics(self, result, deck, derived) -> dict:
+        t = result.time
+        ramp = t >= self.ramp_start + 1.0          # after the settling on the circle
+        ratio = result.meta.get("steering_ratio", deck.steering_ratio)
+        v, r, ay = result["vx"][ramp], result["yaw_rate"][ramp], result["ay"][ramp]
+        if len(v) < 10:
+            return {}
+        sign = math.copysign(1.0, self.radius_m)
+        # Road-wheel angle less the Ackermann angle of the radius actually driven (the
+        # follower holds the circle to centimetres; L r / v is exact for whatever it drove).
+        delta = result["handwheel"][ramp] / ratio
+        out = {}
+        ug = M.understeer_gradient(sign * (delta - deck.wheelbase * r / v), sign * ay,
+                                   deck.wheelbase, ay_max=LINEAR_AY)
+        out["understeer_gradient_deg_per_g"] = ug.understeer_gradient_deg_per_g
+        out["characteristic_speed_kmh"] = 3.6 * ug.characteristic_speed_m_s
+        out["critical_speed_kmh"] = 3.6 * ug.critical_speed_m_s
+        out["roll_gradient_deg_per_g"] = M.roll_gradient(sign * result["roll"][ramp], sign * ay,
+                                                         LINEAR_AY).gradient_deg_per_g
+        out["sideslip_gradient_deg_per_g"] = M.sideslip_gradient(
+            sign * result["sideslip"][ramp], sign * ay, LINEAR_AY).gradient_deg_per_g
+        # Limit: the highest lateral acceleration held for a second.
+        step = float(np.median(np.diff(t)))
+        n = max(1, int(round(1.0 / step)))
+        held = np.convolve(sign * result["ay"], np.ones(n) / n, mode="valid")
+        out["max_ay_g"] = float(np.max(held)) / G
+        verdict = result.meta.get("verdict", "")
+        out["limit_behaviour"] = ("oversteer" if "oversteer" in verdict else
+                                  "understeer" if "understeer" in verdict else "not reached")
+        return out

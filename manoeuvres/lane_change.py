@@ -1,0 +1,124 @@
+"""Double lane change through the cones of ISO 3888-1 (the lecture's lane change, 100 km/h) or
+ISO 3888-2 (obstacle avoidance), closed loop: the path follower drives the layout's
+centreline, sized from the deck's vehicle width.
+
+ISO 3888-1 holds the throttle (the speed controller keeps the entry speed); ISO 3888-2
+releases it at the entry gate (the engine's overrun drag only). The judge checks the four
+wheel positions at +-w/2 (as Chrono's lane-change demo does) against every gate.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from fidelity.constants import G
+from manoeuvres import metrics as M
+from manoeuvres.base import Manoeuvre, param
+from manoeuvres.controllers import PathFollower, SpeedController, Throttle
+from manoeuvres.paths import Path, iso3888_1, iso3888_2, vehicle_corners
+
+
+@dataclass(frozen=True)
+class LaneChange(Manoeuvre):
+    """ISO 3888 double lane change at a constant entry speed."""
+
+    name = "lane_change"
+    standard: float = param(1.0, "-", "ISO 3888 part: 1 (double lane change) or 2 (obstacle "
+                            "avoidance)", low=1.0, high=2.0)
+    speed_kmh: float = param(100.0, "km/h", "entry speed", low=10.0, high=250.0)
+    run_up_m: float = param(60.0, "m", "straight before the entry gate", low=10.0, high=1000.0)
+    run_out_m: float = param(40.0, "m", "straight after the exit gate", low=0.0, high=1000.0)
+    side: float = param(1.0, "-", "first change to the left (1) or right (-1)", low=-1.0,
+                        high=1.0, mirror=True)
+    margin_m: float = param(0.15, "m", "clearance the driver's line keeps from the lane "
+                            "limits beyond half the vehicle width", low=0.0, high=1.0)
+
+    def check(self) -> None:
+        if self.standard not in (1.0, 2.0):
+            raise ValueError("lane_change: standard: expected 1 or 2")
+        if self.side not in (1.0, -1.0):
+            raise ValueError("lane_change: side: expected 1 (left) or -1 (right)")
+
+    def layout(self, width: float):
+        """The cones for a vehicle `width` [m] wide, lane 1 starting at x = 0."""
+        build = iso3888_1 if self.standard == 1.0 else iso3888_2
+        return build(width, run_up=self.run_up_m, run_out=self.run_out_m,
+                     side="left" if self.side > 0 else "right")
+
+    def line(self, width: float, front: float, rear: float) -> Path:
+        """The driver's line for the CG through the gates that keeps the wheels at +-width/2
+        of both axles (`front`, `rear` [m] from the CG) inside them, in the run's frame (the
+        car starts at x = 0)."""
+        return _line(self, width, front, rear)
+
+    @property
+    def initial_speed(self) -> float:
+        return self.speed_kmh / 3.6
+
+    @property
+    def end_time(self) -> float:
+        length = 125.0 if self.standard == 1.0 else 61.0
+        # The car slows on ISO 3888-2 (throttle released): allow for it.
+        return (self.run_up_m + length + self.run_out_m) / self.initial_speed * 1.3
+
+    def driver(self, vehicle):
+        d, deck = vehicle.derived, vehicle.deck
+        follow = PathFollower(self.line(deck.vehicle_width, d.a, d.b), deck.wheelbase,
+                              d.understeer_gradient_trail, vehicle.steering_ratio)
+        speed = SpeedController(d.total_mass, deck.tyre.unloaded_radius)
+        throttle = Throttle.of(deck)
+        target = self.initial_speed
+        release = self.standard == 2.0
+
+        def drive(t, ch):
+            vehicle.inputs.handwheel = follow.handwheel(t, ch)
+            if release and ch["x"] >= self.run_up_m:
+                vehicle.inputs.drive_torque = throttle.lifted(ch["vx"])
+            else:
+                vehicle.inputs.drive_torque = speed.torque(t, target, ch["vx"])
+        return drive
+
+    def verdict(self, t: float, ch: dict) -> str:
+        length = 125.0 if self.standard == 1.0 else 61.0
+        if ch["x"] > self.run_up_m + length + self.run_out_m:
+            return "through the exit"
+        return ""
+
+    def metrics(self, result, deck, derived) -> dict:
+        layout = self.layout(deck.vehicle_width)
+        x = result["x"] - self.run_up_m
+        cx, cy = vehicle_corners(x, result["y"], result["yaw"], deck.wheelbase,
+                                 deck.vehicle_width, front=derived.a)
+        judged = layout.check(cx, cy)
+        path = self.line(deck.vehicle_width, derived.a, derived.b)
+        path.reset()
+        error = np.array([path.nearest(xi, yi)[1] for xi, yi in zip(result["x"], result["y"])])
+        gated = (x >= 0.0) & (x <= layout.length)
+        t = result.time
+        out = {
+            "cones_hit": float(judged.cones_hit),
+            "passed": 1.0 if judged.passed else 0.0,
+            "worst_excursion_m": judged.worst_excursion,
+            "max_path_error_m": M.peak_abs(error[gated]) if gated.any() else math.nan,
+            "peak_ay_g": M.peak_abs(result["ay"]) / G,
+            "peak_yaw_rate_deg_s": math.degrees(M.peak_abs(result["yaw_rate"])),
+            "peak_sideslip_deg": math.degrees(M.peak_abs(result["sideslip"])),
+            "peak_handwheel_deg": math.degrees(M.peak_abs(result["handwheel"])),
+            "peak_handwheel_rate_deg_s": math.degrees(M.peak_rate(t, result["handwheel"])),
+        }
+        after = x >= layout.length
+        if after.any():
+            out["exit_speed_kmh"] = 3.6 * float(result["vx"][np.argmax(after)])
+        return out
+
+
+@lru_cache(maxsize=16)
+def _line(manoeuvre: LaneChange, width: float, front: float, rear: float) -> Path:
+    # One solve per manoeuvre and width in a process: every rung follows the same line.
+    layout = manoeuvre.layout(width)
+    line = layout.racing_line(0.5 * width + manoeuvre.margin_m, manoeuvre.run_up_m,
+                              manoeuvre.run_out_m, front=front, rear=rear)
+    return Path(line.x + manoeuvre.run_up_m, line.y)
