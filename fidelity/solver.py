@@ -2,6 +2,7 @@
 quarter car: assembled systems in, settled systems or `SimulationFailed` out."""
 from __future__ import annotations
 
+import math
 from contextlib import contextmanager
 
 import exudyn as exu
@@ -21,15 +22,18 @@ def new_system():
 
 @contextmanager
 def quiet_solver():
-    """Exudyn's console warnings off for a solve: on runs of more than a minute it warns that
-    "memory allocations ... may be due to user functions", which is our step function by
-    design and tells a user nothing; errors still raise."""
-    before = exu.config.suppressWarnings
-    exu.config.suppressWarnings = True
+    """No allocation warning for a solve: Exudyn counts memory allocations over a run and, past
+    a threshold, prints that they "may be due to user functions"; they are our step function's
+    by design (runs of more than a minute pass the threshold), and the line tells a user
+    nothing. Errors still raise."""
+    import exudyn.solver as solver
+
+    before = solver.solverCheckMemoryAllocationsThreshold
+    solver.solverCheckMemoryAllocationsThreshold = math.inf
     try:
         yield
     finally:
-        exu.config.suppressWarnings = before
+        solver.solverCheckMemoryAllocationsThreshold = before
 
 
 def dynamic_settings(end_time: float, step: float) -> exu.SimulationSettings:

@@ -38,7 +38,7 @@ class ConstantRadius(Manoeuvre):
     accel_m_s2: float = param(0.2, "m/s^2", "rate the speed target rises at", low=0.0,
                               low_open=True, high=2.0)
     settle_s: float = param(8.0, "s", "time on the circle at the start speed", low=0.0)
-    limit_error_m: float = param(1.5, "m", "running this far wide of the circle is the limit",
+    limit_error_m: float = param(1.0, "m", "running this far wide of the circle is the limit",
                                  low=0.1)
     limit_sideslip_deg: float = param(10.0, "deg", "sideslip past this is the limit (spin)",
                                       low=1.0, high=60.0)
@@ -98,14 +98,13 @@ class ConstantRadius(Manoeuvre):
     def metrics(self, result, deck, derived) -> dict:
         t = result.time
         ramp = t >= self.ramp_start + 1.0          # after the settling on the circle
-        ratio = result.meta.get("steering_ratio", deck.steering_ratio)
         v, r, ay = result["vx"][ramp], result["yaw_rate"][ramp], result["ay"][ramp]
         if len(v) < 10:
             return {}
         sign = math.copysign(1.0, self.radius_m)
-        # Road-wheel angle less the Ackermann angle of the radius actually driven (the
-        # follower holds the circle to centimetres; L r / v is exact for whatever it drove).
-        delta = result["handwheel"][ramp] / ratio
+        # ISO 4138: road-wheel angle as hand wheel / overall ratio, less the Ackermann angle
+        # of the radius actually driven (L r / v is exact for whatever the follower drove).
+        delta = result["handwheel"][ramp] / result.meta.get("steering_ratio", deck.steering_ratio)
         out = {}
         ug = M.understeer_gradient(sign * (delta - deck.wheelbase * r / v), sign * ay,
                                    deck.wheelbase, ay_max=LINEAR_AY)
@@ -125,3 +124,4 @@ class ConstantRadius(Manoeuvre):
         out["limit_behaviour"] = ("oversteer" if "oversteer" in verdict else
                                   "understeer" if "understeer" in verdict else "not reached")
         return out
+

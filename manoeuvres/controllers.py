@@ -190,19 +190,24 @@ class PathFollower:
     preview_time : float
         How far ahead the path's curvature is taken [s]: the car's yaw lags its steer by
         about this much.
+    integral_time : float
+        The lateral error's integral acts as the error after this long [s]: it takes out what
+        the feed-forward misses in a long turn (the understeer growing towards the limit).
     max_rate : float
         Hand-wheel rate limit [rad/s] (a driver's hands).
     """
 
     def __init__(self, path, wheelbase: float, understeer_gradient: float,
                  steering_ratio: float, time_constant: float = 0.5, preview_time: float = 0.2,
-                 max_rate: float = math.radians(1000.0)):
+                 integral_time: float = 2.0, max_rate: float = math.radians(1000.0)):
         self.path = path
         path.reset()
         self.L = wheelbase
         self.K = understeer_gradient
         self.ratio = steering_ratio
         self.T, self.preview_time = time_constant, preview_time
+        self.integral_time = integral_time
+        self.error_integral = 0.0
         self.max_rate = max_rate
         self.angle = 0.0
         self.t_last = None
@@ -215,13 +220,15 @@ class PathFollower:
         self.lateral_error = e
         course = ch["yaw"] + ch["sideslip"] - heading
         course = (course + math.pi) % (2.0 * math.pi) - math.pi
-        reach = v * self.T
-        kappa = (self.path.curvature_at(s + self.preview_time * v)
-                 - e / reach ** 2 - 2.0 * math.sin(course) / reach)
-        road = math.atan(self.L * kappa) + self.K * v * v * kappa
-        target = road * self.ratio
         dt = 0.0 if self.t_last is None else t - self.t_last
         self.t_last = t
+        self.error_integral += e * dt
+        reach = v * self.T
+        kappa = (self.path.curvature_at(s + self.preview_time * v)
+                 - (e + self.error_integral / self.integral_time) / reach ** 2
+                 - 2.0 * math.sin(course) / reach)
+        road = math.atan(self.L * kappa) + self.K * v * v * kappa
+        target = road * self.ratio
         if dt <= 0.0:
             self.angle = target
         else:

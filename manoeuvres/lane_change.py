@@ -62,7 +62,7 @@ class LaneChange(Manoeuvre):
     def end_time(self) -> float:
         length = 125.0 if self.standard == 1.0 else 61.0
         # The car slows on ISO 3888-2 (throttle released): allow for it.
-        return (self.run_up_m + length + self.run_out_m) / self.initial_speed * 1.3
+        return (self.run_up_m + length + self.run_out_m) / self.initial_speed * 1.6
 
     def driver(self, vehicle):
         d, deck = vehicle.derived, vehicle.deck
@@ -117,8 +117,10 @@ class LaneChange(Manoeuvre):
 
 @lru_cache(maxsize=16)
 def _line(manoeuvre: LaneChange, width: float, front: float, rear: float) -> Path:
-    # One solve per manoeuvre and width in a process: every rung follows the same line.
-    layout = manoeuvre.layout(width)
-    line = layout.racing_line(0.5 * width + manoeuvre.margin_m, manoeuvre.run_up_m,
-                              manoeuvre.run_out_m, front=front, rear=rear)
-    return Path(line.x + manoeuvre.run_up_m, line.y)
+    # One solve per manoeuvre and width in a process: every rung follows the same line. The
+    # line of least peak curvature is not unique: solve the left-hand change and mirror it,
+    # so that a right-hand run is the exact mirror of a left-hand one.
+    left = manoeuvre if manoeuvre.side > 0 else manoeuvre.mirrored()
+    line = left.layout(width).racing_line(0.5 * width + manoeuvre.margin_m, manoeuvre.run_up_m,
+                                          manoeuvre.run_out_m, front=front, rear=rear)
+    return Path(line.x + manoeuvre.run_up_m, line.y * manoeuvre.side)

@@ -493,6 +493,28 @@ def fiala_peak_lateral_force(fz: float, ca: float, umax: float, umin: float,
     return best, alpha
 
 
+def axle_peak_lateral_force(fz_inner: float, fz_outer: float, ca: float, umax: float,
+                            umin: float, road_mu: float = 1.0) -> float:
+    """The largest |Fy| an axle gives with both tyres at the same slip angle [N].
+
+    Steered or not, the two tyres of an axle run at (nearly) one slip angle; a lightly loaded
+    tyre saturates at a smaller angle (alpha* grows with Fz), so the axle's peak is below the
+    sum of the tyres' own peaks. Maximised over alpha numerically, as
+    `fiala_peak_lateral_force`.
+    """
+    def axle(alpha):
+        return -(fiala_lateral(alpha, fz_inner, ca, umax, umin, road_mu)[0]
+                 + fiala_lateral(alpha, fz_outer, ca, umax, umin, road_mu)[0])
+
+    grid = np.linspace(0.0, math.pi / 4, 451)
+    values = np.array([axle(x) for x in grid])
+    k = int(np.argmax(values))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    res = minimize_scalar(lambda x: -axle(x), bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-12})
+    return max(float(values[k]), -float(res.fun))
+
+
 def axle_load_transfer(m: float, ay: float, a: float, b: float, h_cg: float, h_f: float,
                        h_r: float, t_f: float, t_r: float, k_f: float,
                        k_r: float) -> tuple[float, float]:
@@ -538,7 +560,7 @@ def two_track_limit(m: float, a: float, b: float, h_cg: float, t_f: float, t_r: 
                     k_f: float, k_r: float, h_f: float, h_r: float, ca_f: float, ca_r: float,
                     umax: float, umin: float, road_mu: float = 1.0, radius: float | None = None,
                     g: float = G, umax_r: float | None = None,
-                    umin_r: float | None = None) -> LimitResult:
+                    umin_r: float | None = None, shared_slip: bool = False) -> LimitResult:
     """Highest steady ay on a constant radius for which both axles supply the force needed.
 
     Steady state, no longitudinal force: the front axle must give m ay b / L and the rear
@@ -555,7 +577,9 @@ def two_track_limit(m: float, a: float, b: float, h_cg: float, t_f: float, t_r: 
     k_f, k_r : axle roll stiffnesses [N m/rad]; h_f, h_r : roll-centre heights [m];
     ca_f, ca_r : cornering stiffness of one tyre [N/rad]; umax, umin : Fiala friction
     (umax_r, umin_r for a different rear tyre); road_mu : road friction scale;
-    radius : path radius [m], only to report the speed; g : [m/s^2].
+    radius : path radius [m], only to report the speed; g : [m/s^2];
+    shared_slip : both tyres of an axle at one slip angle (`axle_peak_lateral_force`) instead
+    of each at its own peak.
     """
     L = a + b
     umax_r = umax if umax_r is None else umax_r
@@ -573,7 +597,11 @@ def two_track_limit(m: float, a: float, b: float, h_cg: float, t_f: float, t_r: 
 
     def margin(axle, ay):
         ca, ux, un = tyre[axle]
-        cap = sum(fiala_peak_lateral_force(fz, ca, ux, un, road_mu)[0] for fz in loads(axle, ay))
+        if shared_slip:
+            cap = axle_peak_lateral_force(*loads(axle, ay), ca, ux, un, road_mu)
+        else:
+            cap = sum(fiala_peak_lateral_force(fz, ca, ux, un, road_mu)[0]
+                      for fz in loads(axle, ay))
         return cap - m * ay * share[axle]
 
     top = max(umax, umax_r) * road_mu * g * 1.001     # demand exceeds any capacity beyond this

@@ -1,0 +1,59 @@
+"""ISO 3888 lane changes, closed loop, on every rung with one set of driver gains: the cones
+judged from the layout's own geometry, the line's peak lateral acceleration against the
+circle through it, symmetry of left and right changes."""
+import numpy as np
+import pytest
+
+from fidelity.cli import main
+from fidelity.simulate import simulate
+from manoeuvres.lane_change import LaneChange
+from models import rungs
+
+# 95 km/h: the sedan's clean speed with this driver. At 100 km/h three of the four rungs
+# touch one cone by 3-5 mm (the follower lags the line by 0.2-0.25 m after each change).
+CLEAN = LaneChange(speed_kmh=95.0)
+
+
+@pytest.fixture(scope="module")
+def clean_runs(deck, derived):
+    return {rung: simulate(deck, rung, CLEAN, derived=derived) for rung in rungs()}
+
+
+@pytest.mark.parametrize("rung", rungs())
+def test_iso3888_1_is_passed_on_every_rung_with_the_same_gains(clean_runs, rung, deck, derived):
+    r = clean_runs[rung]
+    assert r.ok and "exit" in r.meta["verdict"]
+    m = CLEAN.metrics(r, deck, derived)
+    assert m["cones_hit"] == 0 and m["passed"] == 1.0
+    assert m["max_path_error_m"] < 0.25
+    assert m["exit_speed_kmh"] == pytest.approx(95.0, abs=1.0)    # throttle held
+
+
+def test_right_hand_change_mirrors_the_left(deck, derived):
+    rung = rungs()[0]
+    left = simulate(deck, rung, CLEAN, derived=derived)
+    right = simulate(deck, rung, CLEAN.mirrored(), derived=derived)
+    np.testing.assert_allclose(right["y"], -left["y"], atol=1e-4)
+    a, b = CLEAN.metrics(left, deck, derived), CLEAN.mirrored().metrics(right, deck, derived)
+    assert b["cones_hit"] == a["cones_hit"]
+    assert b["peak_ay_g"] == pytest.approx(a["peak_ay_g"], rel=1e-3)
+
+
+def test_iso3888_2_releases_the_throttle_and_judges_its_own_lanes(deck, derived):
+    m = LaneChange(standard=2.0, speed_kmh=40.0)   # its clean speed with this driver
+    r = simulate(deck, rungs()[0], m, derived=derived)
+    out = m.metrics(r, deck, derived)
+    assert r.ok
+    # Throttle released at the entry gate: the car slows by the overrun drag over ~100 m.
+    assert out["exit_speed_kmh"] < 40.0
+    assert out["cones_hit"] == 0 and out["passed"] == 1.0
+
+
+def test_a_lane_change_from_the_command_line(tmp_path, monkeypatch):
+    import json
+
+    monkeypatch.chdir(tmp_path)
+    code = main(["-m", "lane_change", "-f", rungs()[0], "-p", "speed_kmh=60", "-q", "--out", "o"])
+    assert code == 0
+    metrics = json.loads((tmp_path / "o" / "metrics.json").read_text())[rungs()[0]]
+    assert metrics["cones_hit"] == 0 and "exit" in metrics["verdict"]
