@@ -43,7 +43,8 @@ class Comparison:
             dev = {}
             for key, value in values.items():
                 r = ref.get(key)
-                if key in COST_KEYS or not _is_number(value) or not _is_number(r) or r == 0:
+                if (key in COST_KEYS or not _comparable(key) or not _is_number(value)
+                        or not _is_number(r) or r == 0):
                     continue
                 dev[key] = 100.0 * (value - r) / abs(r)
             out[rung] = dev
@@ -55,6 +56,12 @@ class Comparison:
 
 
 COST_KEYS = ("wall_time_s", "real_time_factor", "dof")
+# Verdicts (1/0) and how steady a steady state was: a per-cent deviation says nothing there.
+FLAG_KEYS = ("steady", "passed")
+
+
+def _comparable(key: str) -> bool:
+    return key not in FLAG_KEYS and not key.endswith(("_pass", "_variation_pct"))
 
 
 def _is_number(v) -> bool:

@@ -7,9 +7,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from fidelity.constants import G
+from manoeuvres import metrics as M
 from manoeuvres.base import Manoeuvre, param
 from manoeuvres.controllers import SpeedController
 from manoeuvres.inputs import ramp_step
+
+# The hold's last second is steady when the yaw rate and ay move by less than 1 % of their
+# means over it.
+STEADY_TOL = 0.01
 
 
 @dataclass(frozen=True)
@@ -70,38 +75,36 @@ class StepSteer(Manoeuvre):
             Metric name (with unit) -> value.
         """
         t = result.time
-        r = result["yaw_rate"]
-        hw = result["handwheel"]
-        amp = math.radians(self.handwheel_deg)
         t_end_hold = self.start_s + self.ramp_s + self.hold_s
-        window = (t > t_end_hold - 1.0) & (t <= t_end_hold)
-        if window.sum() < 2:
+        window = (t_end_hold - 1.0, t_end_hold)
+        if np.count_nonzero((t >= window[0]) & (t <= window[1])) < 2 or self.handwheel_deg == 0:
             return {}
-        sign = math.copysign(1.0, amp)
-        r_ss = float(np.mean(r[window]))
-        ay_ss = float(np.mean(result["ay"][window]))
+        yaw = M.step_response(t, result["handwheel"], result["yaw_rate"], window,
+                              rel_tol=STEADY_TOL)
+        lateral = M.step_response(t, result["handwheel"], result["ay"], window,
+                                  rel_tol=STEADY_TOL)
+        r_ss, ay_ss = yaw.steady_response, lateral.steady_response
+        amp = math.radians(self.handwheel_deg)
         out = {
             "yaw_rate_ss_deg_s": math.degrees(r_ss),
             "yaw_rate_gain_per_s": r_ss / amp,
             "ay_ss_g": ay_ss / G,
-            "roll_ss_deg": math.degrees(float(np.mean(result["roll"][window]))),
-            "sideslip_ss_deg": math.degrees(float(np.mean(result["sideslip"][window]))),
-            "speed_ss_kmh": 3.6 * float(np.mean(result["vx"][window])),
+            "roll_ss_deg": math.degrees(M.steady_state(t, result["roll"], *window).mean),
+            "sideslip_ss_deg": math.degrees(M.steady_state(t, result["sideslip"], *window).mean),
+            "speed_ss_kmh": 3.6 * M.steady_state(t, result["vx"], *window).mean,
+            "response_time_s": yaw.response_time_s,
+            "peak_response_time_s": yaw.peak_time_s,
+            "overshoot_pct": yaw.overshoot_pct,
+            "ay_response_time_s": lateral.response_time_s,
+            # A steady state that is not steady is said so, with how far it moved.
+            "steady": 1.0 if yaw.steady and lateral.steady else 0.0,
+            "yaw_rate_ss_variation_pct": 100.0 * yaw.steady_variation,
         }
-        # ISO 7401 times are counted from the instant the hand wheel passes half its step.
-        half = np.nonzero(np.abs(hw) >= 0.5 * abs(amp))[0]
-        t50 = float(t[half[0]]) if len(half) else self.start_s + 0.5 * self.ramp_s
-        in_hold = (t >= self.start_s) & (t <= t_end_hold)
-        reached = np.nonzero(in_hold & (sign * r >= 0.9 * abs(r_ss)))[0]
-        if len(reached):
-            out["response_time_s"] = float(t[reached[0]] - t50)
-        i_peak = np.argmax(np.where(in_hold, sign * r, -np.inf))
-        out["peak_response_time_s"] = float(t[i_peak] - t50)
-        out["overshoot_pct"] = 100.0 * (sign * r[i_peak] - abs(r_ss)) / abs(r_ss) if r_ss else 0.0
         if abs(ay_ss) > 1e-3 and deck is not None:
             # Road-wheel angle from the hand wheel; K = (delta - L r / V) / ay (ISO 4138 sense).
-            v = float(np.mean(result["vx"][window]))
-            delta = amp / deck.steering_ratio
+            v = out["speed_ss_kmh"] / 3.6
+            ratio = result.meta.get("steering_ratio", deck.steering_ratio)
+            delta = amp / ratio
             out["understeer_gradient_deg_per_g"] = math.degrees(
                 (delta - deck.wheelbase * r_ss / v) / ay_ss) * G
             out["roll_gradient_deg_per_g"] = out["roll_ss_deg"] / out["ay_ss_g"]
