@@ -27,6 +27,7 @@ RUN_EXAMPLES = f"""examples:
   {PROG} my_car.yaml --deck-param body.mass=1650 --road-mu 0.6 --out results/wet
 
 other commands (each has --help):
+  {PROG} manoeuvres [NAME] the catalogue; a manoeuvre's parameters, defaults and units
   {PROG} tyre [FILE]       tyre rig: Fy(alpha), Fx(kappa), Fy(Fz) of a property file
   {PROG} kc [DECK]         virtual K&C rig: wheel rate, roll centre, camber, bump steer
   {PROG} regress           the committed regression baselines, plots in results/plots/
@@ -267,9 +268,37 @@ def _regress(args) -> int:
     return 1 if any(case.problems for case in cases) else 0
 
 
+# --------------------------------------------------------------------------- manoeuvres
+
+def _add_manoeuvres(sub) -> None:
+    p = sub.add_parser(
+        "manoeuvres", prog=f"{PROG} manoeuvres", help="the manoeuvre catalogue and parameters",
+        description=_wrap("List the manoeuvres, or one manoeuvre's parameters with their "
+                          "defaults, units and meaning (what -p KEY=VALUE sets)."),
+        epilog=f"examples:\n  {PROG} manoeuvres\n  {PROG} manoeuvres lane_change",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("name", nargs="?", default=None, help="a manoeuvre (default: all of them)")
+    p.set_defaults(func=_manoeuvres)
+
+
+def _manoeuvres(args) -> int:
+    from manoeuvres import CATALOGUE, make, names
+
+    if args.name is not None and args.name not in CATALOGUE:
+        return _fail(f"manoeuvres {args.name!r}: expected one of {', '.join(names())}")
+    for name in [args.name] if args.name else names():
+        m = make(name)
+        print(f"{name}: {(type(m).__doc__ or '').strip().splitlines()[0]}")
+        if args.name:
+            for key, default, unit, doc in m.describe():
+                print(f"  {key:<22}{default:>10g} {unit:<7} {doc}")
+    return 0
+
+
 # --------------------------------------------------------------------------- main
 
-COMMANDS = {"run": _add_run, "tyre": _add_tyre, "kc": _add_kc, "regress": _add_regress}
+COMMANDS = {"run": _add_run, "manoeuvres": _add_manoeuvres, "tyre": _add_tyre, "kc": _add_kc,
+            "regress": _add_regress}
 
 
 def parser() -> argparse.ArgumentParser:

@@ -24,7 +24,7 @@ from models import builder
 
 __all__ = ["DEFAULT_STEP", "SimulationFailed", "build", "static_equilibrium", "simulate"]
 
-# The run is called failed past these (the car has rolled over or spun).
+# Past these the car has rolled over or spun: the run ends there with that verdict.
 ROLL_LIMIT = math.radians(45.0)
 SIDESLIP_LIMIT = math.radians(60.0)
 
@@ -74,10 +74,11 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     Returns
     -------
     Result
-        Always; ``meta["status"]`` is ``failed`` with a message when the run stopped early
-        (divergence, rollover, spin), with the channels computed until then;
-        ``meta["verdict"]`` says when and why the manoeuvre ended the run early ("stopped",
-        "left the lane"), '' when it ran to its end.
+        Always, with the channels computed until the run ended. ``meta["status"]`` is
+        ``failed`` with a message when the numbers failed (divergence, a static solve that
+        did not converge); ``meta["verdict"]`` says when and why the car or the manoeuvre
+        ended a sound run early ("rollover", "the car has spun", "stopped"), '' when it ran
+        to its end.
     """
     wall0 = _time.perf_counter()
     meta = {"rung": rung, "deck": deck.name, "manoeuvre": manoeuvre.name,
@@ -121,8 +122,10 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     def pre_step(mbs, t_end):
         t = t_end - step          # the state read here is the one at the start of the step
         channels = body_channels(vehicle, mbs, t)
-        problem = _check(channels)
-        verdict = "" if problem or judge is None else judge(t, channels)
+        problem = _diverged(channels)
+        verdict = _lost_control(channels) if not problem else ""
+        if not problem and not verdict and judge is not None:
+            verdict = judge(t, channels)
         if not problem:
             drive(t, channels)
         vehicle.step(mbs, step)   # tyres evaluated at this state: their channels belong to t
@@ -149,7 +152,7 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     solve_time = _time.perf_counter() - solve0
     if not failure and not verdicts:
         last = body_channels(vehicle, mbs, manoeuvre.end_time)
-        problem = _check(last)
+        problem = _diverged(last)
         if problem:
             failure.append(f"t = {manoeuvre.end_time:.3f} s: {problem}")
         vehicle.step(mbs, step)   # the tyres at the final state (nothing is solved after)
@@ -157,10 +160,16 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     return failure, (verdicts[0] if verdicts else ""), solve_time
 
 
-def _check(ch: dict) -> str:
-    """Why the run cannot go on at these channels, or '' when it can."""
+def _diverged(ch: dict) -> str:
+    """Why the numbers cannot go on at these channels (a failed run), or '' when they can."""
     if not all(math.isfinite(v) for v in (ch["x"], ch["y"], ch["vx"], ch["roll"])):
         return "the state is not finite (numerical divergence)"
+    return ""
+
+
+def _lost_control(ch: dict) -> str:
+    """How the car left the manoeuvre (it rolled over or spun: a result, not a failure of
+    the run), or ''."""
     if abs(ch["roll"]) > ROLL_LIMIT:
         return f"roll angle {math.degrees(ch['roll']):.0f} deg: rollover"
     if abs(ch["vx"]) > 1.0 and abs(ch["sideslip"]) > SIDESLIP_LIMIT:

@@ -10,8 +10,15 @@ from importlib import import_module
 # name -> "module:class"
 CATALOGUE: dict[str, str] = {
     "constant_radius": "manoeuvres.constant_radius:ConstantRadius",
-    "lane_change": "manoeuvres.lane_change:LaneChange",
+    "braking_in_turn": "manoeuvres.in_turn:BrakingInTurn",
+    "power_off_in_turn": "manoeuvres.in_turn:PowerOffInTurn",
+    "power_on_in_turn": "manoeuvres.in_turn:PowerOnInTurn",
+    "on_centre": "manoeuvres.on_centre:OnCentre",
     "step_steer": "manoeuvres.step_steer:StepSteer",
+    "lane_change": "manoeuvres.lane_change:LaneChange",
+    "sine_sweep": "manoeuvres.sine_sweep:SineSweep",
+    "lift_off_turn_in": "manoeuvres.lift_off_turn_in:LiftOffTurnIn",
+    "sine_with_dwell": "manoeuvres.sine_with_dwell:SineWithDwell",
 }
 
 

@@ -86,8 +86,9 @@ class Throttle:
         return min(self.max_torque, self.max_power / omega)
 
     def lifted(self, speed: float) -> float:
-        """Drive torque [N m] with the throttle closed: the engine's drag (none at rest)."""
-        return -self.overrun * min(1.0, abs(speed) / 1.0)
+        """Drive torque [N m] with the throttle closed: the engine's drag against the motion,
+        fading to none at rest (below 1 m/s) so that it never drives the car backwards."""
+        return -self.overrun * max(-1.0, min(1.0, speed / 1.0))
 
 
 class BrakeController:

@@ -68,7 +68,8 @@ class Sine:
 @dataclass(frozen=True)
 class SweptSine:
     """A sine of constant amplitude whose frequency rises linearly from `f0` to `f1` [Hz] over
-    `duration` [s] from `start` (phase the integral of 2 pi f), then stops at its next zero."""
+    `duration` [s] from `start` (phase the integral of 2 pi f), zero after it (choose a
+    duration that ends on a zero of the sine, as `manoeuvres.sine_sweep` does)."""
 
     amplitude: float
     f0: float

@@ -89,14 +89,27 @@ def test_tyre_rig_bad_file(tmp_path):
 
 
 def test_failed_run_reports_and_exits_1(tmp_path, capsys, monkeypatch):
+    # A front spring of 100 N/m cannot carry the linkage: its static solve fails, and the
+    # other rung's results still come out.
+    monkeypatch.chdir(tmp_path)
+    code = main(["--fidelity", "roll_stiffness,linkage", "--deck-param",
+                 "suspension.front.spring.rate=100", "-p", "end_s=2", "-q"])
+    captured = capsys.readouterr()
+    assert code == 1
+    assert "linkage failed: static equilibrium" in captured.err
+    metrics = json.loads((tmp_path / "results/sedan/step_steer/metrics.json").read_text())
+    assert metrics["linkage"]["status"] == "failed"
+    assert metrics["roll_stiffness"]["status"] == "ok"
+
+
+def test_a_rollover_is_a_verdict_not_a_failure(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code = main(["--fidelity", "roll_stiffness", "--deck-param", "body.cg=[-1.112, 0.0, 2.5]",
                  "-p", "handwheel_deg=120", "-p", "end_s=4", "-q"])
-    captured = capsys.readouterr()
-    assert code == 1
-    assert "roll_stiffness failed: t = " in captured.err
+    assert code == 0
+    assert "roll_stiffness: ended t = " in capsys.readouterr().out
     metrics = json.loads((tmp_path / "results/sedan/step_steer/metrics.json").read_text())
-    assert metrics["roll_stiffness"]["status"] == "failed"
+    assert "rollover" in metrics["roll_stiffness"]["verdict"]
 
 
 def test_kc_rig_command(tmp_path, capsys):

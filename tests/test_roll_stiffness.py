@@ -131,8 +131,8 @@ def test_rollover_is_reported_with_time_and_reason():
     from dataclasses import replace
     soft = replace(soft, overrides={"roll_stiffness_front": 500.0, "roll_stiffness_rear": 500.0})
     r = simulate(soft, RUNG, StepSteer(handwheel_deg=60.0, end_s=4.0))
-    assert not r.ok
-    assert "t = " in r.meta["message"] and "roll" in r.meta["message"]
+    assert r.ok                     # the numbers are sound: the car rolled over
+    assert "t = " in r.meta["verdict"] and "rollover" in r.meta["verdict"]
     assert len(r.time) > 10 and np.all(np.isfinite(r["yaw_rate"]))
 
 
