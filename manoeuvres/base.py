@@ -41,6 +41,8 @@ class Manoeuvre:
     """Base of every manoeuvre (subclasses are frozen dataclasses of `param` fields)."""
 
     name = "manoeuvre"
+    # The metric a summary table shows first (README, benchmarks/bench_catalogue.py).
+    headline = ""
 
     @classmethod
     def from_params(cls, params: dict) -> "Manoeuvre":

@@ -29,6 +29,8 @@ class ConstantRadius(Manoeuvre):
     """Constant radius, speed raised slowly until the limit."""
 
     name = "constant_radius"
+
+    headline = "understeer_gradient_deg_per_g"
     radius_m: float = param(33.0, "m", "circle radius, > 0 turning left", low=-1e4, high=1e4,
                             mirror=True)
     speed_start_kmh: float = param(20.0, "km/h", "speed on entering the circle", low=5.0,

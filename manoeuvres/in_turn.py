@@ -57,6 +57,7 @@ class InTurn(Manoeuvre):
     which in `event`)."""
 
     name = "in_turn"
+    headline = "yaw_rate_ratio"
     radius_m: float = param(33.0, "m", "circle radius, > 0 turning left", low=-1e4, high=1e4,
                             mirror=True)
     speed_kmh: float = param(50.0, "km/h", "speed on the circle, held until t0", low=5.0,

@@ -26,6 +26,8 @@ class LaneChange(Manoeuvre):
     """ISO 3888 double lane change at a constant entry speed."""
 
     name = "lane_change"
+
+    headline = "cones_hit"
     standard: float = param(1.0, "-", "ISO 3888 part: 1 (double lane change) or 2 (obstacle "
                             "avoidance)", low=1.0, high=2.0)
     speed_kmh: float = param(100.0, "km/h", "entry speed", low=10.0, high=250.0)

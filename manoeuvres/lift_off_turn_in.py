@@ -45,6 +45,8 @@ class LiftOffTurnIn(Manoeuvre):
     """Hand-wheel ramp step with the throttle lifted at the same instant or after a delay."""
 
     name = "lift_off_turn_in"
+
+    headline = "overshoot_pct"
     speed_kmh: float = param(80.0, "km/h", "speed, held until the lift-off (the lecture gives "
                              "none; the programme's 50 mph)", low=10.0, high=250.0)
     handwheel_deg: float = param(30.0, "deg", "hand-wheel step, > 0 left", low=-720.0,

@@ -55,6 +55,8 @@ class SineSweep(Manoeuvre):
     """Hand-wheel sine of rising frequency at constant speed (ISO 7401 continuous sine)."""
 
     name = "sine_sweep"
+
+    headline = "yaw_rate_phase_1hz_deg"
     speed_kmh: float = param(80.0, "km/h", "speed, held by the speed controller", low=0.0,
                              low_open=True, high=300.0)
     amplitude_deg: float = param(7.0, "deg", "hand-wheel amplitude, > 0 left first (7 deg: "

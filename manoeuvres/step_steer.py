@@ -23,6 +23,8 @@ class StepSteer(Manoeuvre):
     100 km/h, held 4.5 s)."""
 
     name = "step_steer"
+
+    headline = "overshoot_pct"
     speed_kmh: float = param(100.0, "km/h", "speed, held by the speed controller", low=0.0,
                              low_open=True, high=300.0)
     handwheel_deg: float = param(20.0, "deg", "step amplitude, > 0 left", low=-720.0,

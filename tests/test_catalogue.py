@@ -1,0 +1,36 @@
+"""Every manoeuvre of the catalogue on every registered rung with its default parameters,
+through the command line (which runs the Python API): each run ends sound, every rung reports
+the manoeuvre's headline metric, and the files a pandas user loads are there."""
+import json
+import math
+
+import pytest
+
+from fidelity.cli import main
+from manoeuvres import CATALOGUE, make, names
+from models import rungs
+
+
+@pytest.mark.parametrize("name", names())
+def test_every_manoeuvre_runs_on_every_rung(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["-m", name, "-q", "--out", "out"]) == 0
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert list(metrics) == rungs()
+    headline = make(name).headline
+    assert headline, f"{name}: no headline metric"
+    for rung, values in metrics.items():
+        assert values["status"] == "ok", (rung, values.get("message"))
+        assert math.isfinite(values[headline]), (rung, headline)
+        assert (tmp_path / "out" / f"{rung}.csv").is_file()
+    deviation = json.loads((tmp_path / "out" / "deviation.json").read_text())
+    assert deviation["reference"] == rungs()[-1]
+
+
+def test_the_catalogue_names_what_it_builds():
+    for name in CATALOGUE:
+        m = make(name)
+        assert m.name == name
+        assert m.initial_speed > 0 and m.end_time > 0
+        for key, default, unit, doc in m.describe():
+            assert unit and doc, (name, key)
