@@ -32,6 +32,7 @@ THIN = 4                       # keep every 4th sample (20 ms at the default ste
 METRIC_RTOL = 1e-3
 TIME_METRIC_ATOL = 0.0051      # one step: a response time may move by a sample
 CHANNEL_TOL = 0.01             # of the channel's range in the baseline
+VARIATION_ATOL = 0.01          # [%] on a steady state's variation
 
 
 @dataclass
@@ -78,6 +79,8 @@ def compare(current: dict, baseline: dict) -> list[str]:
                     problems.append(f"{rung}.{key}: {value}, baseline {ref}")
                 continue
             tol = TIME_METRIC_ATOL if key.endswith("_time_s") else METRIC_RTOL * abs(ref) + 1e-9
+            if key.endswith("_variation_pct"):      # how steady a steady state was: noise-level
+                tol = max(tol, VARIATION_ATOL)
             if not math.isfinite(value) or abs(value - ref) > tol:
                 problems.append(f"{rung}.{key}: {value:.6g}, baseline {ref:.6g}")
     for rung, channels in baseline["channels"].items():

@@ -19,6 +19,8 @@ CATALOGUE: dict[str, str] = {
     "sine_sweep": "manoeuvres.sine_sweep:SineSweep",
     "lift_off_turn_in": "manoeuvres.lift_off_turn_in:LiftOffTurnIn",
     "sine_with_dwell": "manoeuvres.sine_with_dwell:SineWithDwell",
+    "straight_braking": "manoeuvres.straight_braking:StraightBraking",
+    "split_mu_braking": "manoeuvres.split_mu_braking:SplitMuBraking",
 }
 
 

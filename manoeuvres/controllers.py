@@ -11,6 +11,8 @@ import math
 
 from fidelity.deck import WHEELS
 
+ABS_HANDOVER = 2.0      # [m/s] below this the ABS hands the pedal through (wheels may lock)
+
 
 class SpeedController:
     """PI speed control on the yaw-aligned forward speed, acting through the transmission.
@@ -126,41 +128,147 @@ class BrakeController:
 
 
 class ABS:
-    """Slip-based anti-lock control per wheel: a brake-pressure factor in [0, 1] that drops
-    while the wheel's slip ratio is beyond `release_slip` and rises again below `apply_slip`,
-    as a two-threshold ABS cycles. Off (``enabled=False``) it passes the pedal through.
+    """Anti-lock control that holds each wheel's braking slip at a target: a PI controller on
+    the slip, acting on the wheel's brake-pressure factor (``factor``, of what the pedal asks,
+    of what the pedal asks) through a modulator of limited rates.
+
+    The wheel past its tyre's peak: ``J dw/dt = r Fx - f p C`` (f the factor, p the pedal, C
+    the wheel's brake torque at full pedal), so the braking slip s = 1 - w r / v moves as
+    ``ds/dt = (r p C / (J v)) f + ...``: an integrator of gain g = r p C / (J v). With
+    ``f = f_i + kp (s* - s)`` and ``df_i/dt = ki (s* - s)`` the loop is
+    ``s'' + g kp s' + g ki (s - s*) = 0``; kp = 2 zeta wn / g and ki = wn^2 / g give it the
+    natural frequency wn and damping zeta on every wheel, at every speed and pedal. The
+    integral does not wind up while the modulator's rates or the full pedal limit the factor;
+    below the target slip the factor rises to 1 and the pedal acts alone.
+
+    Across the axles it does what production ABS does so that a split-friction stop stays
+    controllable: the rear wheels "select low" (both on the factor of the one nearer to
+    locking: no rear yaw moment, and the high-friction rear keeps its cornering force), and
+    the front wheels' difference is allowed to build only gradually (yaw-moment build-up
+    delay). On a uniform road both wheels of an axle ask for the same, so neither acts.
+
+    Why a PI loop and not the usual two thresholds (pressure down above one slip, up below
+    another): that integrates the slip error only, and past the tyre's peak the wheel's slip is
+    itself an integral of the torque mismatch, so the loop has no damping. At the 5 ms step it
+    limit-cycled at 4-5 Hz and stopped the sedan later than locked wheels (59 m against 48 m
+    from 100 km/h on mu 1).
 
     Parameters
     ----------
-    release_slip, apply_slip : float
-        Slip-ratio magnitudes [-] (the Fiala tyre peaks near its critical slip, 0.1-0.2).
+    capacity : dict
+        Brake torque per wheel at full pedal [N m] (`Derived.brake_capacity`).
+    spin_inertia : dict
+        Spin inertia per wheel, its share of the transmission's included [kg m^2]
+        (`Derived.spin_inertia`).
+    radius : float
+        Tyre rolling radius [m].
+    enabled : bool
+        False passes the pedal through (every scale 1).
+    target_slip : float
+        Braking slip ratio held [-], > 0. The sedan's Fiala tyre gives within 1 % of its peak
+        Fx at 0.15 on mu 0.2-0.3 and within 4 % on mu 1 (where its peak moves to 0.2-0.3),
+        and keeps more of its cornering force there than at the peak.
+    frequency : float
+        Natural frequency of the slip loop [Hz]: above the body's pitch and heave (1-4 Hz), so
+        that the load swings they cause are followed, and 8 Hz x 5 ms = 0.25 rad per step,
+        well inside what a slip read one step late allows (15 Hz starts to chatter at 5 ms).
+    damping : float
+        Damping ratio of the slip loop [-].
     release_rate, apply_rate : float
-        Change of the pressure factor per second [1/s] when releasing and re-applying.
+        The modulator's pressure fall and rise [1/s, factor per second]: full pressure off in
+        50 ms, back on in 125 ms.
+    min_speed : float
+        Below this forward speed [m/s] the ABS hands the pedal through (the wheels may lock
+        at walking pace).
+    select_low_rear : bool
+        The rear wheels on the lower of their two factors.
+    yaw_moment_rate : float
+        How fast the front wheels' factors may draw apart [1/s] once the ABS works on the
+        front axle: 0.5 lets the high-friction wheel reach full pressure over the low one's
+        in 2 s (on mu 1 / 0.2 it needs about 0.6, reached after 1.1 s). inf: no delay.
     """
 
-    def __init__(self, enabled: bool = True, release_slip: float = 0.15, apply_slip: float = 0.08,
-                 release_rate: float = 20.0, apply_rate: float = 8.0):
+    def __init__(self, capacity: dict, spin_inertia: dict, radius: float, enabled: bool = True,
+                 target_slip: float = 0.15, frequency: float = 8.0, damping: float = 1.0,
+                 release_rate: float = 20.0, apply_rate: float = 8.0,
+                 min_speed: float = ABS_HANDOVER, select_low_rear: bool = True,
+                 yaw_moment_rate: float = 0.5):
         self.enabled = enabled
-        self.release_slip, self.apply_slip = release_slip, apply_slip
         self.release_rate, self.apply_rate = release_rate, apply_rate
         self.factor = {name: 1.0 for name in WHEELS}
         self.t_last = None
+        self.capacity = dict(capacity)
+        self.spin_inertia = dict(spin_inertia)
+        self.radius = radius
+        self.target_slip = target_slip
+        self.omega_n = 2.0 * math.pi * frequency
+        self.damping = damping
+        self.min_speed = min_speed
+        self.select_low_rear = select_low_rear
+        self.yaw_moment_rate = yaw_moment_rate
+        self.front_split = 0.0
+        self.integral_state = {name: 1.0 for name in WHEELS}
 
-    def scales(self, t: float, tyres: dict, speed: float) -> dict:
-        """Brake scale per wheel for this step from each tyre's last slip ratio."""
+    @classmethod
+    def of(cls, vehicle, **options) -> "ABS":
+        """The ABS for a `fidelity.vehicle.Vehicle`, from its derived brakes and inertias."""
+        d = vehicle.derived
+        return cls(d.brake_capacity, d.spin_inertia, vehicle.deck.tyre.unloaded_radius, **options)
+
+    def scales(self, t: float, tyres: dict, speed: float, pedal: float = 1.0) -> dict:
+        """Brake scale per wheel for this step from each tyre's last slip ratio, the forward
+        speed [m/s] and the pedal [0..1] (the loop's gain is proportional to it)."""
         dt = 0.0 if self.t_last is None else t - self.t_last
         self.t_last = t
-        if not self.enabled or abs(speed) < 2.0:       # ABS hands over below walking pace
-            return {name: 1.0 for name in WHEELS}
+        if not self.enabled or abs(speed) < self.min_speed or pedal <= 0.0:
+            for name in WHEELS:     # the pedal alone, ready to take over from it
+                self.factor[name] = self.integral_state[name] = 1.0
+            self.front_split = 0.0
+            return dict(self.factor)
         for name in WHEELS:
-            slip = -tyres[name].kappa                  # braking slip, > 0
-            f = self.factor[name]
-            if slip > self.release_slip:
-                f -= self.release_rate * dt
-            elif slip < self.apply_slip:
-                f += self.apply_rate * dt
-            self.factor[name] = max(0.0, min(1.0, f))
+            self.factor[name] = self._wheel_factor(name, -tyres[name].kappa, abs(speed), pedal, dt)
+        if self.select_low_rear:
+            self._select_low("rl", "rr")
+        if math.isfinite(self.yaw_moment_rate):
+            self._delay_yaw_moment("fl", "fr", dt)
         return dict(self.factor)
+
+    def _delay_yaw_moment(self, a: str, b: str, dt: float) -> None:
+        """The higher wheel's factor at most `front_split` above the lower's; the allowance
+        grows at `yaw_moment_rate` while the ABS works on the axle."""
+        if min(self.factor[a], self.factor[b]) < 1.0:
+            self.front_split = min(1.0, self.front_split + self.yaw_moment_rate * dt)
+        low, high = (a, b) if self.factor[a] <= self.factor[b] else (b, a)
+        ceiling = self.factor[low] + self.front_split
+        if self.factor[high] > ceiling:
+            self.factor[high] = ceiling
+            self.integral_state[high] = min(self.integral_state[high], ceiling)
+
+    def _select_low(self, a: str, b: str) -> None:
+        """Both wheels of an axle on the pressure of the one nearer to locking."""
+        low = a if self.factor[a] <= self.factor[b] else b
+        for name in (a, b):
+            self.factor[name] = self.factor[low]
+            self.integral_state[name] = self.integral_state[low]
+
+    def _wheel_factor(self, name: str, slip: float, speed: float, pedal: float,
+                      dt: float) -> float:
+        """One wheel's pressure factor [0..1] for this step at braking slip `slip` [-]."""
+        gain = self.radius * pedal * self.capacity[name] / (self.spin_inertia[name] * speed)
+        if gain <= 0.0:             # no brake on this wheel: nothing to modulate
+            return 1.0
+        kp = 2.0 * self.damping * self.omega_n / gain
+        ki = self.omega_n ** 2 / gain
+        error = self.target_slip - slip
+        wanted = self.integral_state[name] + kp * error
+        last = self.factor[name]
+        limited = min(max(wanted, last - self.release_rate * dt, 0.0),
+                      last + self.apply_rate * dt, 1.0)
+        # Anti-windup: no integration that would push further into a limit.
+        if not ((wanted > limited and error > 0.0) or (wanted < limited and error < 0.0)):
+            self.integral_state[name] += ki * error * dt
+        self.integral_state[name] = min(max(self.integral_state[name], 0.0), 1.0)
+        return limited
 
 
 class PathFollower:

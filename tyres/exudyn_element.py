@@ -329,7 +329,10 @@ class FialaTyre:
         # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade.
         c = r * dfx * dkappa_domega
         wheel.spin_torque += m_spin
-        wheel.spin_drift = dvx / r
+        # The spin change that keeps the slip constant while the body's speed changes by dvx:
+        # omega r = (1 + kappa) vx, so (1 + kappa) dvx / r (nothing for a locked wheel; at
+        # walking pace, where slip is taken against LOW_SPEED, the rolling wheel's dvx / r).
+        wheel.spin_drift = (1.0 + kappa) * dvx / r if speed >= LOW_SPEED else dvx / r
         if abs(spin * r) < LOW_SPEED:
             c += p.rolling_resistance * fz * r / LOW_SPEED
         wheel.spin_damping += c
