@@ -301,7 +301,8 @@ class PathFollower:
         about this much.
     integral_time : float
         The lateral error's integral acts as the error after this long [s]: it takes out what
-        the feed-forward misses in a long turn (the understeer growing towards the limit).
+        the feed-forward misses in a long turn (the understeer growing towards the limit);
+        inf: none.
     max_rate : float
         Hand-wheel rate limit [rad/s] (a driver's hands).
     """
