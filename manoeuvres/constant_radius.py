@@ -29,7 +29,6 @@ class ConstantRadius(Manoeuvre):
     """Constant radius, speed raised slowly until the limit."""
 
     name = "constant_radius"
-
     headline = "understeer_gradient_deg_per_g"
     radius_m: float = param(33.0, "m", "circle radius, > 0 turning left", low=-1e4, high=1e4,
                             mirror=True)

@@ -26,7 +26,6 @@ class LaneChange(Manoeuvre):
     """ISO 3888 double lane change at a constant entry speed."""
 
     name = "lane_change"
-
     headline = "cones_hit"
     standard: float = param(1.0, "-", "ISO 3888 part: 1 (double lane change) or 2 (obstacle "
                             "avoidance)", low=1.0, high=2.0)

@@ -45,7 +45,6 @@ class LiftOffTurnIn(Manoeuvre):
     """Hand-wheel ramp step with the throttle lifted at the same instant or after a delay."""
 
     name = "lift_off_turn_in"
-
     headline = "overshoot_pct"
     speed_kmh: float = param(80.0, "km/h", "speed, held until the lift-off (the lecture gives "
                              "none; the programme's 50 mph)", low=10.0, high=250.0)

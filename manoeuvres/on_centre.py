@@ -33,7 +33,6 @@ class OnCentre(Manoeuvre):
     """Sinusoidal hand-wheel weave about straight ahead at constant speed."""
 
     name = "on_centre"
-
     headline = "steering_sensitivity_g_per_100deg"
     speed_kmh: float = param(100.0, "km/h", "speed, held by the speed controller", low=0.0,
                              low_open=True, high=300.0)

@@ -55,7 +55,6 @@ class SineSweep(Manoeuvre):
     """Hand-wheel sine of rising frequency at constant speed (ISO 7401 continuous sine)."""
 
     name = "sine_sweep"
-
     headline = "yaw_rate_phase_1hz_deg"
     speed_kmh: float = param(80.0, "km/h", "speed, held by the speed controller", low=0.0,
                              low_open=True, high=300.0)

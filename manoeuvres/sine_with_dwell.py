@@ -64,7 +64,6 @@ class SineWithDwell(Manoeuvre):
     """Sine with dwell while coasting from 80 km/h, amplitude a multiple of the 0.3 g angle."""
 
     name = "sine_with_dwell"
-
     headline = "passed"
     speed_kmh: float = param(80.0, "km/h", "speed the car coasts from (FMVSS 126: 80 +- 2)",
                              low=10.0, high=250.0)

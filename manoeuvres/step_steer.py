@@ -23,7 +23,6 @@ class StepSteer(Manoeuvre):
     100 km/h, held 4.5 s)."""
 
     name = "step_steer"
-
     headline = "overshoot_pct"
     speed_kmh: float = param(100.0, "km/h", "speed, held by the speed controller", low=0.0,
                              low_open=True, high=300.0)
