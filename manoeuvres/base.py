@@ -62,13 +62,14 @@ class Manoeuvre:
                 raise ValueError(f"{cls.name}: {key}: expected a number, got {value!r}")
             meta = known[key].metadata
             low, high = meta.get("low"), meta.get("high")
+            unit = "" if meta.get("unit") in (None, "", "-") else f" {meta['unit']}"
             if low is not None and (value <= low if meta.get("low_open") else value < low):
                 raise ValueError(f"{cls.name}: {key}: expected a number "
-                                 f"{'>' if meta.get('low_open') else '>='} {low:g} "
-                                 f"{meta['unit']}, got {value!r}")
+                                 f"{'>' if meta.get('low_open') else '>='} {low:g}{unit}, "
+                                 f"got {value!r}")
             if high is not None and value > high:
-                raise ValueError(f"{cls.name}: {key}: expected a number <= {high:g} "
-                                 f"{meta['unit']}, got {value!r}")
+                raise ValueError(f"{cls.name}: {key}: expected a number <= {high:g}{unit}, "
+                                 f"got {value!r}")
         made = cls(**{k: float(v) for k, v in params.items()})
         made.check()
         return made
