@@ -24,7 +24,8 @@ PROG = "compare-fidelity"
 RUN_EXAMPLES = f"""examples:
   {PROG}                                   sedan deck, 100 km/h step steer, every rung
   {PROG} sedan -m step_steer -p handwheel_deg=40 -p speed_kmh=80 -f roll_stiffness,linkage
-  {PROG} my_car.yaml --deck-param body.mass=1650 --road-mu 0.6 --out results/wet
+  {PROG} my_car.yaml --deck-param body.mass=1650 --road wet --out results/wet
+  {PROG} -m step_steer --step-check                 are the metrics converged at 5 ms?
 
 other commands (each has --help):
   {PROG} manoeuvres [NAME] the catalogue; a manoeuvre's parameters, defaults and units
@@ -119,6 +120,9 @@ def _add_run(sub) -> None:
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
                    help="integration time step (default: 0.005)")
+    p.add_argument("--step-check", action="store_true",
+                   help="rerun at half the step and report how far each metric moved "
+                        "(step_check.json)")
     p.add_argument("--out", "-o", type=Path, default=None, metavar="DIR",
                    help="output folder (default: results/<deck>/<manoeuvre>/)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
@@ -153,6 +157,16 @@ def _run(args) -> int:
                           road=surface, transient_tyres=args.transient_tyres, derived=derived)
     written = write_outputs(comp, out)
     print(format_table(comp))
+    if args.step_check:
+        from fidelity.io import write_json
+        from fidelity.step_check import format_step_check, step_check
+
+        fine = run_comparison(deck, manoeuvre, chosen, step=0.5 * step,
+                              progress=_progress(args.quiet), road=surface,
+                              transient_tyres=args.transient_tyres, derived=derived)
+        check = step_check(comp, fine, step)
+        written.append(write_json(out / "step_check.json", check))
+        print("\n" + format_step_check(check, step))
     print(f"\nwrote {len(written)} files to {out}/")
     for rung in comp.failed:
         print(f"{PROG}: {rung} failed: {comp.metrics[rung].get('message')}", file=sys.stderr)

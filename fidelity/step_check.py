@@ -1,0 +1,66 @@
+"""Does a metric hold when the time step is halved? The same comparison rerun at half the
+step, and how far each metric moved (``compare-fidelity ... --step-check``).
+
+A metric a user reports must not move when the step is halved: one that moves by more than
+`TOLERANCE_PCT` (or, for a time, by more than one of the coarse steps) is flagged as not
+converged at that step.
+"""
+from __future__ import annotations
+
+import math
+
+from fidelity.compare import COST_KEYS, Comparison, _comparable, _is_number
+
+TOLERANCE_PCT = 1.0
+
+
+def step_check(coarse: Comparison, fine: Comparison, step: float) -> dict:
+    """{rung: {metric: {step, half_step, change_pct, converged}}} for the numeric metrics.
+
+    Parameters
+    ----------
+    coarse, fine : Comparison
+        The same manoeuvre on the same rungs at `step` and at half of it.
+    step : float
+        The coarse time step [s]: a time metric may move by one of it.
+    """
+    out = {}
+    for rung, values in coarse.metrics.items():
+        halved = fine.metrics.get(rung, {})
+        rows = {}
+        for key, value in values.items():
+            other = halved.get(key)
+            if key in COST_KEYS or not _comparable(key) or not (_is_number(value) and _is_number(other)):
+                continue
+            change = 100.0 * (other - value) / abs(value) if value else (0.0 if other == value else math.inf)
+            if key.endswith("_s"):
+                converged = abs(other - value) <= step
+            else:
+                converged = abs(change) <= TOLERANCE_PCT
+            rows[key] = {"step": value, "half_step": other, "change_pct": change,
+                         "converged": converged}
+        out[rung] = rows
+    return out
+
+
+def format_step_check(check: dict, step: float) -> str:
+    """The terminal table: per metric and rung the change in per cent, '*' where it moved
+    more than the tolerance."""
+    rungs = list(check)
+    keys = []
+    for rows in check.values():
+        keys += [k for k in rows if k not in keys]
+    if not keys:
+        return "step check: no metric to compare"
+    name_w = max(len(k) for k in keys)
+    lines = [f"step check: {1000 * step:g} ms against {500 * step:g} ms, change in per cent "
+             f"(* moved more than {TOLERANCE_PCT:g} %, or a time by more than a step)",
+             " " * name_w + "".join(f"{r:>18}" for r in rungs)]
+    for k in keys:
+        cells = []
+        for r in rungs:
+            row = check[r].get(k)
+            cells.append(f"{'-':>18}" if row is None else
+                         f"{row['change_pct']:+.2f}{'' if row['converged'] else ' *':2}".rjust(18))
+        lines.append(f"{k:<{name_w}}" + "".join(cells))
+    return "\n".join(lines)

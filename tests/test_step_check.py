@@ -1,0 +1,33 @@
+"""--step-check: the same comparison at half the step, and which metrics moved."""
+import json
+
+from fidelity.cli import main
+from fidelity.compare import Comparison
+from fidelity.step_check import step_check
+from models import rungs
+
+
+def comparison(metrics):
+    return Comparison(deck=None, derived=None, manoeuvre=None, metrics=metrics)
+
+
+def test_a_moving_metric_is_flagged_and_a_still_one_is_not():
+    coarse = comparison({"r": {"gain": 1.0, "overshoot_pct": 5.0, "response_time_s": 0.170,
+                               "steady": 1.0, "wall_time_s": 0.2, "status": "ok"}})
+    fine = comparison({"r": {"gain": 1.005, "overshoot_pct": 6.0, "response_time_s": 0.163,
+                             "steady": 1.0, "wall_time_s": 0.4, "status": "ok"}})
+    check = step_check(coarse, fine, 0.005)["r"]
+    assert check["gain"]["converged"] and abs(check["gain"]["change_pct"] - 0.5) < 1e-9
+    assert not check["overshoot_pct"]["converged"]
+    assert not check["response_time_s"]["converged"]          # 7 ms: more than a step
+    assert "steady" not in check and "wall_time_s" not in check
+
+
+def test_steady_metrics_hold_at_half_the_step(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rung = rungs()[0]
+    assert main(["-f", rung, "--step-check", "-q", "--out", "o"]) == 0
+    check = json.loads((tmp_path / "o" / "step_check.json").read_text())[rung]
+    for key in ("yaw_rate_ss_deg_s", "ay_ss_g", "roll_ss_deg", "understeer_gradient_deg_per_g"):
+        assert check[key]["converged"], (key, check[key])
+        assert abs(check[key]["change_pct"]) < 0.1
