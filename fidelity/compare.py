@@ -180,4 +180,8 @@ def format_table(comp: Comparison) -> str:
             lines.append(f"{r}: FAILED - {comp.metrics[r].get('message', 'no message')}")
         elif comp.metrics[r].get("verdict"):
             lines.append(f"{r}: ended {comp.metrics[r]['verdict']}")
+        if comp.metrics[r].get("steady") == 0.0:
+            variation = comp.metrics[r].get("yaw_rate_ss_variation_pct", math.nan)
+            lines.append(f"{r}: NOT STEADY - the steady-state metrics are means over a window in "
+                         f"which the yaw rate moved {variation:.1f} %")
     return "\n".join(lines)
