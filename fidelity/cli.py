@@ -331,7 +331,14 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or argv[0] not in COMMANDS:
         argv.insert(0, "run")      # no command named: compare the rungs
     args = parser().parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt as exc:
+        # Nothing is written after an interrupt (files already written are whole: each is
+        # written to a temporary name and renamed).
+        where = f" ({exc})" if str(exc) else ""
+        print(f"{PROG}: interrupted{where}; no results written for this run", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

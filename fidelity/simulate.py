@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import time as _time
 
+from fidelity import interrupt
 from fidelity.channels import add_tyres_and_inputs, body_channels
 from fidelity.deck import Deck
 from fidelity.derive import Derived, derive
@@ -117,10 +118,13 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     """
     drive = manoeuvre.driver(vehicle)
     judge = getattr(manoeuvre, "verdict", None)
-    failure, verdicts = [], []
+    failure, verdicts, stopped = [], [], []
 
     def pre_step(mbs, t_end):
         t = t_end - step          # the state read here is the one at the start of the step
+        if interrupt.requested():
+            stopped.append(t)
+            return False
         channels = body_channels(vehicle, mbs, t)
         problem = _diverged(channels)
         verdict = _lost_control(channels) if not problem else ""
@@ -143,13 +147,20 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
     vehicle.step(mbs, step)
     mbs.SetPreStepUserFunction(pre_step)
     solve0 = _time.perf_counter()
+    solved = False
     try:
-        with quiet_solver():
-            mbs.SolveDynamic(dynamic_settings(manoeuvre.end_time, step))
+        with quiet_solver(), interrupt.trapped():
+            solved = mbs.SolveDynamic(dynamic_settings(manoeuvre.end_time, step))
     except Exception as exc:  # the solver raises on Newton failure or NaN
         t_fail = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
         failure.append(f"t = {t_fail:.3f} s: the solver diverged ({str(exc).splitlines()[0]})")
     solve_time = _time.perf_counter() - solve0
+    if stopped:
+        raise interrupt.Interrupted(f"{vehicle.rung}: interrupted at t = {stopped[0]:.3f} s")
+    reached = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
+    if not (failure or verdicts) and (solved is False or reached < manoeuvre.end_time - 1.5 * step):
+        # Nothing here ended the run, yet it did not reach its end: never report that as sound.
+        failure.append(f"t = {reached:.3f} s: the solver stopped before the end")
     if not failure and not verdicts:
         last = body_channels(vehicle, mbs, manoeuvre.end_time)
         problem = _diverged(last)

@@ -127,3 +127,20 @@ def test_kc_rig_command(tmp_path, capsys):
 def test_kc_rig_refuses_a_rung_without_wheel_travel(tmp_path):
     proc = run_cli(["kc", "-f", "roll_stiffness"], tmp_path)
     assert proc.returncode == 2 and "expected one of lumped_mass, swing_arm, linkage" in proc.stderr
+
+
+def test_ctrl_c_stops_the_work_and_writes_nothing(tmp_path):
+    """Exudyn's solver takes the signal and returns as if a run had ended: the runner must
+    not report that run as sound, nor go on with the next rung."""
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "fidelity.cli", "-m", "constant_radius",
+                             "-q", "--out", "out"], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

@@ -1,0 +1,35 @@
+"""Ctrl-C during a run. Exudyn's solver loop takes the signal and returns as if the run had
+ended, so that a cut-short run would be reported as sound and the next rung would start. Here
+Ctrl-C only raises a flag; the runner's step function reads it, ends the run, and the runner
+raises `Interrupted` (a KeyboardInterrupt) so that nothing after it runs."""
+from __future__ import annotations
+
+import signal
+import threading
+from contextlib import contextmanager
+
+_flag = threading.Event()
+
+
+class Interrupted(KeyboardInterrupt):
+    """The user stopped the work (Ctrl-C); the message says where."""
+
+
+def requested() -> bool:
+    """Whether Ctrl-C came since the trap was set."""
+    return _flag.is_set()
+
+
+@contextmanager
+def trapped():
+    """Ctrl-C sets the flag instead of raising inside Exudyn (in the main thread only; a
+    worker's runs are stopped by their parent)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _flag.clear()
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: _flag.set())
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
