@@ -53,6 +53,17 @@ def _progress(quiet: bool = False):
     return None if quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
 
 
+def _output_folder(folder: Path, option: str = "--out") -> Path:
+    """`folder`, made and proved writable before any work starts."""
+    from fidelity.io import writable_folder
+
+    try:
+        return writable_folder(folder)
+    except OSError as exc:
+        raise UserError(f"{option} {folder}: expected a folder this user can write "
+                        f"({exc.strerror or exc})") from None
+
+
 def _chosen_rungs(text: str, available: list[str]) -> list[str]:
     """The rungs of a ``--fidelity`` value ('all' or a comma-separated list)."""
     chosen = list(available) if text == "all" else [f.strip() for f in text.split(",") if f.strip()]
@@ -85,7 +96,11 @@ def _deck_overrides(items: list[str]) -> dict:
         if "=" not in item:
             raise UserError(f"--deck-param {item!r}: expected KEY.PATH=VALUE")
         key, value = item.split("=", 1)
-        overrides[key.strip()] = yaml.safe_load(value)
+        try:
+            overrides[key.strip()] = yaml.safe_load(value)
+        except (yaml.YAMLError, RecursionError):
+            raise UserError(f"--deck-param {key.strip()}: expected a YAML value, got "
+                            f"{value[:40]!r}") from None
     return overrides
 
 
@@ -149,10 +164,10 @@ def _run(args) -> int:
         step = DEFAULT_STEP if args.step is None else args.step
         if not 0.0 < step <= 0.02:
             raise UserError(f"--step {step}: expected 0 < step <= 0.02 s")
+        out = _output_folder(args.out or Path("results") / deck.name / manoeuvre.name)
     except (DeckError, ValueError) as exc:
         return _fail(str(exc))
 
-    out = args.out or Path("results") / deck.name / manoeuvre.name
     comp = run_comparison(deck, manoeuvre, chosen, step=step, progress=_progress(args.quiet),
                           road=surface, transient_tyres=args.transient_tyres, derived=derived)
     written = write_outputs(comp, out)
@@ -197,7 +212,8 @@ def _tyre(args) -> int:
     try:
         path = load_deck("sedan").tyre_file if args.file is None else Path(args.file)
         tyre = load_tyre(path)
-    except (DeckError, TyreFileError) as exc:
+        _output_folder(args.out)
+    except (DeckError, TyreFileError, UserError) as exc:
         return _fail(str(exc))
     for f in write_tyre_report(tyre, path.stem, args.out):
         print(f)
@@ -234,6 +250,7 @@ def _kc(args) -> int:
         deck = load_deck(args.deck)
         derived = derive(deck)
         chosen = _chosen_rungs(args.fidelity, rig_rungs(deck, derived))
+        out = _output_folder(args.out or Path("results") / deck.name / "kc")
         rigs = {rung: Rig(deck, rung, derived) for rung in chosen}
     except (DeckError, ValueError) as exc:
         return _fail(str(exc))
@@ -246,7 +263,6 @@ def _kc(args) -> int:
             print(f"{PROG}: {rung} failed: {exc}", file=sys.stderr)
     if not results:
         return 1
-    out = args.out or Path("results") / deck.name / "kc"
     written = write_kc(deck, derived, results, out)
     print(format_kc_table(deck, derived, results))
     print(f"\nwrote {len(written)} files to {out}/")
@@ -276,6 +292,12 @@ def _add_regress(sub) -> None:
 def _regress(args) -> int:
     from fidelity.regression import format_cases, run_regression
 
+    try:
+        _output_folder(args.plots, "--plots")
+        if args.update:
+            _output_folder(args.baselines, "--baselines")
+    except UserError as exc:
+        return _fail(str(exc))
     cases = run_regression(args.baselines, args.plots, update=args.update, progress=_progress())
     print(format_cases(cases, args.update))
     print(f"plots in {args.plots}/")

@@ -56,6 +56,8 @@ class Comparison:
 
 
 COST_KEYS = ("wall_time_s", "real_time_factor", "dof")
+RESULT_FILES = ("metrics.json", "deviation.json", "derived.json", "comparison.png",
+                "step_check.json")
 # Verdicts (1/0) and how steady a steady state was: a per-cent deviation says nothing there.
 FLAG_KEYS = ("steady", "passed")
 
@@ -124,6 +126,10 @@ def write_outputs(comp: Comparison, out_dir: Path) -> list[Path]:
     from fidelity.plots import comparison_plot
 
     out_dir.mkdir(parents=True, exist_ok=True)
+    # A folder holds one run: what an earlier run wrote goes first (a rung not run now, or
+    # one that fails now, must not leave its old CSV beside the new metrics).
+    for name in RESULT_FILES + tuple(f"{rung}.csv" for rung in registered_rungs()):
+        (out_dir / name).unlink(missing_ok=True)
     written = []
     for rung, result in comp.results.items():
         if result.channels and len(result.time):

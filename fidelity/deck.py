@@ -9,6 +9,7 @@ Every error names the file, the key path and what was expected (`DeckError`).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -347,8 +348,10 @@ class _Reader:
         if data["deck_version"] != DECK_VERSION:
             self.fail("deck_version", str(DECK_VERSION), data["deck_version"])
         name = data["name"]
-        if not isinstance(name, str) or not name.strip():
-            self.fail("name", "a non-empty string", name)
+        # The name becomes a folder under results/: letters, digits, '_', '-', '.'; no path.
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}", name):
+            self.fail("name", "1-64 letters, digits, '_', '-' or '.' (it names the results "
+                      "folder), starting with a letter or digit", str(name)[:80])
         wheelbase = self.number(data, "wheelbase", "", low=0.0, strict_low=True)
         body = self.section(data["body"], "body", ("mass", "cg", "inertia"))
         mass = self.number(body, "mass", "body", low=0.0, strict_low=True)

@@ -217,7 +217,7 @@ def write_kc(deck: Deck, derived: Derived, results: dict, out_dir) -> list:
     """
     from pathlib import Path
 
-    from fidelity.io import write_columns, write_json
+    from fidelity.io import save_figure, write_columns, write_json
 
     import matplotlib
     matplotlib.use("Agg")
@@ -259,10 +259,8 @@ def write_kc(deck: Deck, derived: Derived, results: dict, out_dir) -> list:
         ax_load.legend(fontsize=8)
     fig.suptitle(f"{deck.name}: virtual K&C rig (body fixed, wheel pads moved)")
     png = out_dir / "kc.png"
-    tmp = out_dir / "kc.part.png"
-    fig.savefig(tmp, dpi=100)
+    save_figure(fig, png, dpi=100)
     plt.close(fig)
-    tmp.replace(png)
     written.append(png)
     return written
 

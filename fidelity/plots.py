@@ -56,8 +56,8 @@ def comparison_plot(comp, path: Path) -> None:
         ax.set_xlabel("time [s]")
     params = ", ".join(f"{k}={v:g}" for k, v in comp.manoeuvre.params.items())
     fig.suptitle(f"{comp.deck.name}: {comp.manoeuvre.name} ({params})", fontsize=11)
-    tmp = path.with_name(path.stem + ".part.png")
-    fig.savefig(tmp, dpi=100)
+    from fidelity.io import save_figure
+
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
-    tmp.replace(path)
 

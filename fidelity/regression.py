@@ -18,6 +18,7 @@ import numpy as np
 
 from fidelity.compare import COST_KEYS, run_comparison
 from fidelity.constants import G
+from fidelity.io import atomic, save_figure
 from fidelity.deck import load_deck
 from manoeuvres import make
 from models import rungs
@@ -131,10 +132,8 @@ def plot_case(current: dict, baseline: dict | None, path: Path) -> Path:
     fig.suptitle(f"regression: {current['case']} ({current['manoeuvre']}, {params}); "
                  "dashed: committed baseline")
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".part.png")
-    fig.savefig(tmp, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
-    tmp.replace(path)
     return path
 
 
@@ -180,6 +179,5 @@ def _write_baseline(path: Path, case: dict) -> None:
         rungs_text.append(f'    "{rung}": {{\n{lines}\n    }}')
     text += ",\n".join(rungs_text) + "\n  }\n}\n"
     json.loads(text)    # what is written must read back
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(text)
-    tmp.replace(path)
+    with atomic(path) as tmp:
+        tmp.write_text(text)

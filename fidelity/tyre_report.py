@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fidelity.io import write_columns
+from fidelity.io import save_figure, write_columns
 from tyres.fiala import FialaParameters, critical_slips
 from tyres.rig import characteristics
 
@@ -56,7 +56,7 @@ def write_tyre_report(tyre: FialaParameters, name: str, out_dir: Path) -> list[P
                  f"CALPHA {tyre.calpha / 1000:.0f} kN/rad, CSLIP {tyre.cslip / 1000:.0f} kN, "
                  f"UMAX {tyre.umax:g}, UMIN {tyre.umin:g}  (thin lines: critical slips)")
     png = out_dir / f"tyre_{name}.png"
-    fig.savefig(png, dpi=110)
+    save_figure(fig, png, dpi=110)
     plt.close(fig)
 
     written = [png]

@@ -143,4 +143,55 @@ def test_ctrl_c_stops_the_work_and_writes_nothing(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
-    assert not (tmp_path / "out").exists()
+    assert not any((tmp_path / "out").iterdir())       # made (and checked) before the runs
+
+
+@pytest.mark.parametrize("args", [["--out", "afile"], ["--out", "/dev/null"],
+                                  ["kc", "--out", "afile"], ["tyre", "--out", "afile"],
+                                  ["regress", "--plots", "afile"]])
+def test_an_output_folder_that_cannot_be_written_is_refused_before_any_run(tmp_path, args):
+    (tmp_path / "afile").write_text("not a folder")
+    proc = run_cli(args, tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "expected a folder this user can write" in lines[0], proc.stderr
+    assert "[1/" not in proc.stderr        # no rung ran
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--deck-param", "body.mass=[1,"], "--deck-param body.mass: expected a YAML value"),
+    (["--deck-param", "name=../../x"], "name: expected 1-64 letters"),
+    (["--deck-param", "name=/tmp/x"], "name: expected 1-64 letters"),
+])
+def test_bad_overrides_and_deck_names_are_one_line(tmp_path, args, needle):
+    proc = run_cli(args, tmp_path)
+    assert proc.returncode == 2 and needle in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_folder_holds_one_run(tmp_path, monkeypatch):
+    """A rung that is not run again must not leave its old CSV beside the new metrics."""
+    monkeypatch.chdir(tmp_path)
+    short = ["-p", "end_s=1", "-p", "hold_s=0.2", "-q", "--out", "o"]
+    assert main(["-f", "roll_stiffness,lumped_mass", *short]) == 0
+    assert (tmp_path / "o" / "lumped_mass.csv").is_file()
+    assert main(["-f", "roll_stiffness", *short]) == 0
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
+        "comparison.png", "derived.json", "deviation.json", "metrics.json", "roll_stiffness.csv"]
+
+
+def test_two_writers_of_one_file_do_not_collide(tmp_path):
+    """Temporary names are new and exclusive: concurrent writers of the same file each
+    finish, and a link planted where a fixed temporary name would be is not followed."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from fidelity.io import write_json
+
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep")
+    (tmp_path / "metrics.json.part").symlink_to(victim)
+    with ThreadPoolExecutor(4) as pool:
+        list(pool.map(lambda i: write_json(tmp_path / "metrics.json", {"i": i}), range(40)))
+    assert victim.read_text() == "keep"
+    assert json.loads((tmp_path / "metrics.json").read_text())["i"] in range(40)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "metrics.json.part",
+                                                          "victim.txt"]
