@@ -91,13 +91,15 @@ def _parse_params(items: list[str]) -> dict:
 def _deck_overrides(items: list[str]) -> dict:
     import yaml
 
+    from tyres import yaml12
+
     overrides = {}
     for item in items or []:
         if "=" not in item:
             raise UserError(f"--deck-param {item!r}: expected KEY.PATH=VALUE")
         key, value = item.split("=", 1)
         try:
-            overrides[key.strip()] = yaml.safe_load(value)
+            overrides[key.strip()] = yaml12.load(value)
         except (yaml.YAMLError, RecursionError):
             raise UserError(f"--deck-param {key.strip()}: expected a YAML value, got "
                             f"{value[:40]!r}") from None

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from tyres import FialaParameters, TyreFileError, load_tyre
+from tyres import FialaParameters, TyreFileError, load_tyre, yaml12
 
 DECK_VERSION = 1
 WHEELS = ("fl", "fr", "rl", "rr")      # front left, front right, rear left, rear right
@@ -262,7 +262,7 @@ def load_deck(name_or_path: str | Path, overrides: dict[str, Any] | None = None)
     """
     path = resolve_deck_path(str(name_or_path))
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml12.load(path.read_text())
     except yaml.YAMLError as exc:
         raise DeckError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     except OSError as exc:

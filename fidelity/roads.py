@@ -66,8 +66,10 @@ def road(spec: str, mu_scale: float = 1.0):
 def _road_file(path: Path, mu_scale: float):
     import yaml
 
+    from tyres import yaml12
+
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml12.load(path.read_text())
     except OSError as exc:
         raise RoadError(f"{path}: cannot read ({exc.strerror})") from None
     except yaml.YAMLError as exc:

@@ -95,3 +95,16 @@ def test_derived_roll_stiffness_from_wheel_rates(deck, derived):
     assert f.roll_stiffness == pytest.approx((0.5 * k_w + deck.front.anti_roll_bar_rate) * f.track ** 2)
     assert 0.0 < f.roll_centre_height < 0.2 and 0.0 < derived.rear.roll_centre_height < 0.2
     assert abs(math.degrees(f.bump_steer)) < 2.0     # deg per metre: the tie rod is placed well
+
+
+def test_yaml_numbers_as_users_write_them_and_no_duplicate_keys(tmp_path):
+    text = resolve_deck_path("sedan").read_text()
+    # 5.7e4 is a string to YAML 1.1 (PyYAML): a deck must read it as the number it is.
+    path = tmp_path / "car.yaml"
+    assert "rate: 57000.0" in text
+    path.write_text(text.replace("rate: 57000.0", "rate: 5.7e4", 1))
+    assert load_deck(path).front.spring_rate == 57000.0
+    # The same key twice: the last one must not win silently.
+    path.write_text(text + "\nbody: {mass: 1.0}\n")
+    with pytest.raises(DeckError, match="given twice"):
+        load_deck(path)

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import yaml
 
+from tyres import yaml12
+
 from tyres.fiala import FILE_KEYS, FialaParameters, TyreParameterError
 
 # Scale of each unit name to SI, per dimension.
@@ -175,7 +177,7 @@ def _parse_tir(path: Path, text: str) -> dict[str, float | str]:
 
 def _parse_yaml(path: Path, text: str) -> dict[str, float | str]:
     try:
-        data = yaml.safe_load(text)
+        data = yaml12.load(text)
     except yaml.YAMLError as exc:
         raise TyreFileError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(data, dict):
