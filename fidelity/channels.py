@@ -38,14 +38,16 @@ def body_channels(vehicle, mbs, t: float) -> dict:
     vy = -s * v[0] + c * v[1]
     return {"time": t, "x": p[0], "y": p[1], "yaw": yaw, "vx": vx, "vy": vy, "yaw_rate": w[2],
             "ax": c * a[0] + s * a[1], "ay": -s * a[0] + c * a[1], "roll": roll, "pitch": pitch,
-            "sideslip": math.atan2(vy, vx) if abs(vx) > 0.1 else 0.0}
+            "sideslip": math.atan2(vy, vx) if abs(vx) > 0.1 else 0.0,
+            # The angle the car has at t, not the command set at t (reached at t + step):
+            # response times count from what the wheels got.
+            "handwheel": vehicle.handwheel_angle(mbs)}
 
 
 def add_tyres_and_inputs(out: dict, vehicle) -> dict:
     """Add the tyre and input channels of the step just evaluated (the same instant as the
     body channels in `out`) and return `out`."""
     inputs = vehicle.inputs
-    out["handwheel"] = inputs.handwheel
     out["drive_torque"] = inputs.drive_torque
     out["brake_pedal"] = inputs.brake_pedal
     yaw = out["yaw"]

@@ -150,6 +150,11 @@ class Vehicle:
                                    self.wheels[name].spin_rate_rel)
         return out
 
+    def handwheel_angle(self, mbs) -> float:
+        """The hand-wheel angle at the current state [rad]: the command set a step before
+        (the hand wheel is a position constraint the solver meets at the step's end)."""
+        return self.steering.angle_now(mbs)
+
     def spring_lengths(self, mbs) -> dict:
         """Length of each wheel's coil-over [m] by wheel name; NaN on rungs without one."""
         return {name: (self.springs[name].length(mbs) if name in self.springs else float("nan"))

@@ -160,6 +160,10 @@ class HandWheel:
             visualization=VObjectConnectorCoordinate(show=False)))
         self.angle = 0.0
 
+    def angle_now(self, mbs) -> float:
+        """The hand-wheel angle the system is at [rad] (the command of the step before)."""
+        return float(mbs.GetNodeOutput(self.nHand, _OUT.Coordinates))     # a float for Node1D
+
     def set(self, mbs, angle: float):
         if angle != self.angle:
             mbs.SetObjectParameter(self.oHold, "offset", float(angle))

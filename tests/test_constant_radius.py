@@ -20,9 +20,8 @@ from reference_models import SingleTrack, fiala_pneumatic_trail, two_track_limit
 # (ay twice v^2/R at 8 km/h).
 RUN = ConstantRadius(speed_start_kmh=12.0, settle_s=12.0)
 LOW_AY = 1.0        # [m/s^2]
-LINKAGE_LOW_SPEED = ("the linkage's steady state on the 33 m circle below 25 km/h is not "
-                     "right: K at ay <= 1 m/s^2 comes out -0.05 deg/g against 1.39 on the "
-                     "other rungs (open: the low-speed behaviour of the linkage)")
+# The linkage's K below 25 km/h was -0.05 deg/g until the spin drift followed the loaded
+# radius (now +5.7 %); its front tyres still chatter below 20 km/h in this closed loop.
 
 
 @pytest.fixture(scope="module")
@@ -45,8 +44,7 @@ def single_track(deck, derived, v):
                        trail=fiala_pneumatic_trail(deck.tyre.width))
 
 
-@pytest.mark.parametrize("rung", [pytest.param(r, marks=pytest.mark.xfail(
-    reason=LINKAGE_LOW_SPEED, strict=True)) if r == "linkage" else r for r in rungs()])
+@pytest.mark.parametrize("rung", rungs())
 def test_understeer_gradient_at_low_ay_is_the_single_track_models(runs, rung, deck, derived):
     r = runs[rung]
     assert r.ok, r.meta["message"]

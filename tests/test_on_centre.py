@@ -136,13 +136,8 @@ def test_yaw_rate_lag_matches_single_track(deck, derived):
     assert out["yaw_rate_lag_s"] == pytest.approx(want["yaw_rate_lag_s"], abs=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "roll_stiffness at the default 5 ms step, +-2 m/s^2: ay lags the hand wheel by 0.142 s at "
-    "0.2 Hz, 0.025 s more than the single-track model's 0.117 s (yaw rate: 0.078 s against "
-    "0.058 s, 0.0198 s more). The excess shrinks with the step (about 0.019 s at 2.5 ms, "
-    "0.015 s at 1.25 ms) and agrees with the sweep's extra ay phase at 0.2 Hz (1.5 deg, "
-    "0.021 s): in the rungs' transient response, not in the metric (within 0.2 ms on the "
-    "exact model)."))
+# Held since the lateral force went into the solver and the spin drift follows the loaded
+# radius (tyres/exudyn_element.py): the excess lag was 0.025 s before, 0.016 s after.
 def test_ay_lag_matches_single_track(deck, derived):
     _, _, out, want = _iso_run(deck, derived)
     assert out["ay_lag_s"] == pytest.approx(want["ay_lag_s"], abs=0.02)

@@ -126,14 +126,8 @@ def test_yaw_phase_matches_single_track_up_to_1_5_hz(deck, derived):
     assert abs(err[k]) < 5.0, f"phase off by {err[k]:.2f} deg at {f[k]:.2f} Hz"
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "roll_stiffness at the default 5 ms step: yaw-rate gain per road-wheel angle 5.2 % below "
-    "the single-track model at 0.95 Hz (beyond 5 % from 0.85 to 1.0 Hz; -2.9 % at 0.5 Hz, "
-    "-5.15 % at 1 Hz, +2.1 % at 1.5 Hz). The dip shrinks with the step (-4.7 % at 2.5 ms, "
-    "-4.4 % at 1.25 ms), lumped_mass (-5.3 %) and swing_arm (-5.8 %) show it too, and body "
-    "roll (the yaw-roll reference model) accounts for under 1 % of it at 0.95 Hz: in the "
-    "rungs' shared transient response (the open damping issue?), not in the estimate "
-    "(within 0.3 % on the exact model)."))
+# Held since the tyre coupling converges (tyres/exudyn_element.py): the gain dipped 5.2 %
+# below the model at 0.95 Hz before, 4.15 % at 0.90 Hz after.
 def test_yaw_gain_matches_single_track_up_to_1_5_hz(deck, derived):
     f, gain_sim, gain_model, _, _ = _comparison(deck, derived)
     err = gain_sim / gain_model - 1.0

@@ -10,14 +10,36 @@ How the tyre enters the equations (measured choices; figures in benchmarks/ and 
   body on a revolute joint (76x against 47x real time, car without tyre arithmetic).
 * Tyre forces are evaluated once per step, before it (pre-step function), in plain floats, and
   applied as loads: cheap, and accurate for the heavy body degrees of freedom.
-* Two couplings are too stiff for that. The wheel spin (dFx/domega = Cs r^2 / |vx|, large at
-  low speed and when a brake locks) and the radial load on a light unsprung mass. Each goes
-  into the solver as its linearisation, a spring-damper to ground that Newton treats
-  implicitly, with what it applies at the step's start taken off the explicit load, so the
-  total is the tyre's force to first order at the step's end. The slopes are re-set only when
-  they drift (any slope is consistent), which keeps the Jacobian valid between steps.
+* Three couplings are too stiff or too quick for that: the wheel spin (dFx/domega =
+  Cs r^2 / |vx|, large at low speed and when a brake locks), the radial load on a light
+  unsprung mass, and the lateral slip (dFy/dvy = Ca / |vx|). Each goes into the solver as its
+  linearisation, a spring-damper to ground that Newton treats implicitly, with what it applies
+  at the step's start taken off the explicit load, so the total is the tyre's force to first
+  order at the step's end. The slopes are re-set only when they drift (any slope is
+  consistent), which keeps the Jacobian valid between steps.
   benchmarks/bench_tyre_element.py shows the fully explicit alternative failing at 3 m/s and
   never stopping a braked wheel, at a 5 ms step.
+* The spin's damper acts on the spin change over the step less the change that keeps the slip
+  constant (the "drift"), predicted from the last step's change of the rolling rate vx / r:
+  of the loaded radius r as well as of the speed. Predicted from vx alone (as it was), the
+  outer wheels of a turn, whose radius shrinks with the load transfer, were spun up by the
+  damper against their inertia plus h c (2.7 times the 0.9 kg m^2 at 5 ms and 100 km/h); the
+  left-right Fx yawed the car back (-150 N m at 5 ms, -100 N m converged, 20 deg step steer):
+  1.9 points of yaw overshoot lost at 5 ms (issue 9: 5.49 % at 5 ms against 6.43 % at 1.25 ms,
+  with the next item's lag acting the other way).
+* The lateral slip's damper acts on the contact point of the carrier along the contact
+  frame's lateral axis fixed in the carrier, so that the wheel's steer and the body's yaw over
+  the step count at its end as the velocity does. Applied from the step's start (as it was),
+  the lateral force entered generalized-alpha one step late (what the pre-step function sets
+  is what the step's end equations see): 0.13 points of yaw overshoot per ms of step, the
+  other way. The aligning moment's change over the step (a few per cent of the yaw moment)
+  stays explicit. The damper costs 4-6 us of Python per step and four connectors in the
+  solver: 10-11 % of the simple rungs' real-time factor, 7 % of the linkage's.
+* What stays explicit is set in the carrier's frame (body-fixed loads), so that it turns with
+  the wheel over the step; set in the global frame it lagged the wheel's yaw by a step, a
+  steady-state error of order h near the limit (see `Wheel.apply`).
+* With all three, the 100 km/h step steer's overshoot at 5 / 2.5 / 1.25 ms is
+  6.88 / 6.79 / 6.76 % (roll_stiffness, 20 deg; tests/test_convergence.py holds every rung).
 """
 from __future__ import annotations
 
@@ -27,10 +49,12 @@ import exudyn as exu
 from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVector,
                                   MarkerBodyRigid, MarkerNodeCoordinate, Node1D,
                                   NodePointGround, ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorCoordinateSpringDamper, ObjectRotationalMass1D,
-                                  MarkerNodePosition,
+                                  ObjectConnectorCoordinateSpringDamper,
+                                  ObjectConnectorRigidBodySpringDamper, ObjectGround,
+                                  ObjectRotationalMass1D, MarkerNodePosition,
                                   VObjectConnectorCartesianSpringDamper,
-                                  VObjectConnectorCoordinateSpringDamper)
+                                  VObjectConnectorCoordinateSpringDamper,
+                                  VObjectConnectorRigidBodySpringDamper)
 
 from tyres.contact import (LOW_SPEED, FlatRoad, Road, contact_kinematics, normal_load,
                            rolling_resistance_moment, wheel_wrench)
@@ -76,7 +100,9 @@ class Wheel:
     frame), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; the tyre
     sets ``spin_drift`` [rad/s], the change of spin rate over the step at which its slip would
     stay constant. `apply` hands them to Exudyn: the spin torque over the step is
-    spin_torque - c_a (omega_end - omega - spin_drift), c_a the applied damping.
+    spin_torque - c_a (omega_end - omega - spin_drift), c_a the applied damping; force and
+    torque turn with the carrier over the step. ``rotation`` is the carrier's rotation matrix
+    (9 floats, row by row) at the last `read`.
     """
 
     def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
@@ -99,8 +125,12 @@ class Wheel:
         self.mSpin = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.nSpin, coordinate=0))
         nGround = mbs.AddNode(NodePointGround())
         mGround = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nGround, coordinate=0))
-        self.lForce = mbs.AddLoad(LoadForceVector(markerNumber=self.mCentre, loadVector=[0.0] * 3))
-        self.lTorque = mbs.AddLoad(LoadTorqueVector(markerNumber=self.mCentre, loadVector=[0.0] * 3))
+        # Body-fixed (follower) loads: what is set at the step's start turns with the carrier
+        # over the step, as the tyre's frame does (see `apply`).
+        self.lForce = mbs.AddLoad(LoadForceVector(markerNumber=self.mCentre, loadVector=[0.0] * 3,
+                                                  bodyFixed=True))
+        self.lTorque = mbs.AddLoad(LoadTorqueVector(markerNumber=self.mCentre, loadVector=[0.0] * 3,
+                                                    bodyFixed=True))
         self.lSpin = mbs.AddLoad(LoadCoordinate(markerNumber=self.mSpin, load=0.0))
         self.oSpinDamper = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
             markerNumbers=[mGround, self.mSpin], stiffness=0.0, damping=0.0,
@@ -109,6 +139,7 @@ class Wheel:
         self._applied_damping = 0.0
         self.spin_rate_rel = 0.0
         self.spin_axis = tuple(self.local_axis)
+        self.rotation = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
 
     def read(self, mbs):
         """Kinematics at the start of the step.
@@ -128,6 +159,7 @@ class Wheel:
         w = mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, lp).tolist()
         s = _matvec(rot, self.local_axis)
         self.spin_axis = s
+        self.rotation = rot
         rate = float(mbs.GetNodeOutput(self.nSpin, _OUT.Coordinates_t))   # a float for Node1D
         self.spin_rate_rel = rate
         omega_wheel = (w[0] + rate * s[0], w[1] + rate * s[1], w[2] + rate * s[2])
@@ -142,9 +174,23 @@ class Wheel:
         self.spin_drift = 0.0
 
     def apply(self, mbs):
-        """Hand this step's contributions to Exudyn."""
-        mbs.SetLoadParameter(self.lForce, "loadVector", self.force)
-        mbs.SetLoadParameter(self.lTorque, "loadVector", self.torque)
+        """Hand this step's contributions to Exudyn.
+
+        Force and torque are handed over in the carrier's frame (at its orientation of the last
+        `read`), so that over the step they turn with it, as the tyre's contact frame does.
+        Held in the global frame they lagged the wheel by its rotation over the step, yaw rate
+        times step: a steady-state error of order h (roll_stiffness, 60 deg step at 80 km/h,
+        0.68 g: steady yaw rate +0.024 % at 5 ms against 1.25 ms, sideslip +0.20 %; now 0.001 %).
+        """
+        rot, f, t = self.rotation, self.force, self.torque
+        mbs.SetLoadParameter(self.lForce, "loadVector",
+                             [rot[0] * f[0] + rot[3] * f[1] + rot[6] * f[2],
+                              rot[1] * f[0] + rot[4] * f[1] + rot[7] * f[2],
+                              rot[2] * f[0] + rot[5] * f[1] + rot[8] * f[2]])
+        mbs.SetLoadParameter(self.lTorque, "loadVector",
+                             [rot[0] * t[0] + rot[3] * t[1] + rot[6] * t[2],
+                              rot[1] * t[0] + rot[4] * t[1] + rot[7] * t[2],
+                              rot[2] * t[0] + rot[5] * t[1] + rot[8] * t[2]])
         # The applied damping c_a need not equal the linearisation c: the explicit part is
         # corrected so that the torque over the step is T - c_a (omega_end - omega - drift),
         # exact in steady acceleration for any c_a, stable for c_a > c / 2. Keeping c_a fixed
@@ -216,6 +262,29 @@ class Wheel:
                                        configuration=exu.ConfigurationType.Current).tolist()
 
 
+def _lateral_slope(p: FialaParameters, fz: float, tan_alpha: float, fy: float) -> float:
+    """Slope |dFy/d(tan alpha)| [N] of the Fiala lateral force `fy` [N] returned at load `fz`
+    [N] and slip tan(alpha) [-], at frozen U (the slope the element's lateral damper uses).
+
+    Below the critical slip Fy = -U Fz (1 - H^3) with H = 1 - Ca |tan alpha| / (3 U Fz), so the
+    slope is Ca H^2; H follows from the returned force alone, since
+    |Fy| / (Ca |tan alpha|) = (1 - H^3) / (3 (1 - H)) = (1 + H + H^2) / 3. Sliding (a ratio
+    below 1/3) gives 0; a friction-circle scaling of `fy` lowers the ratio and so the slope.
+    Ca is the load-dependent cornering stiffness; at tan(alpha) -> 0 the slope is Ca.
+    """
+    if fz <= 0.0:
+        return 0.0
+    ca = p.cornering_stiffness(fz)
+    tan_a = abs(tan_alpha)
+    if tan_a < 1e-8:     # below this, 1 - H^3 in the force has too few significant digits
+        return ca
+    q = abs(fy) / (ca * tan_a)
+    if q <= 1.0 / 3.0:
+        return 0.0
+    h = 0.5 * (math.sqrt(12.0 * q - 3.0) - 1.0)
+    return ca * h * h if h < 1.0 else ca
+
+
 class FialaTyre:
     """A Fiala tyre on a `Wheel`, evaluated once per step.
 
@@ -232,8 +301,8 @@ class FialaTyre:
     transient : bool
         Use first-order slip states with the relaxation lengths instead of steady-state slip.
     implicit : bool
-        Treat the radial load's linearisation implicitly (default); False applies it
-        explicitly, lagging one step (for comparison only).
+        Treat the linearisations of the radial load and of the lateral force implicitly
+        (default); False applies them explicitly, lagging one step (for comparison only).
 
     Notes
     -----
@@ -252,12 +321,15 @@ class FialaTyre:
         self.fx = self.fy = self.fz = self.mz = 0.0
         self.kappa = self.alpha = self.inclination = 0.0
         self.loaded_radius = params.unloaded_radius
-        # Radial load is stiff on light unsprung masses: its linearisation goes into the solver
-        # as a spring-damper to ground (see module notes).
+        # Radial load is stiff on light unsprung masses, the lateral force quick: their
+        # linearisations go into the solver as a spring-damper and a damper to ground (see
+        # module notes).
         self.implicit = implicit
         self.oRadial = self._add_radial_spring(mbs)
-        self._vx_last = None
+        self.oLateral = self._add_lateral_damper(mbs)
+        self._roll_rate_last = None
         self._radial = (0.0, 0.0)
+        self._lateral = 0.0
 
     def update(self, mbs, step: float):
         """Evaluate the tyre at the start of a step of `step` seconds and add its wrench to the wheel."""
@@ -280,6 +352,8 @@ class FialaTyre:
         t[2] += gyro[2]
         if not state.in_contact:
             self._set_radial(mbs, 0.0, 0.0)
+            self._set_lateral(mbs, 0.0)
+            self._roll_rate_last = None
             self.fx = self.fy = self.fz = self.mz = 0.0
             self.kappa = self.alpha = 0.0
             self.kappa_state = 0.0
@@ -299,20 +373,24 @@ class FialaTyre:
         fz_nz = k_lin * (height - self._radial_offset) + c_lin * velocity[2]
         r = state.loaded_radius
         speed = abs(state.vx)
-        # The spin's implicit damper sees the end of the step; so must its slip: the body's
-        # speed change over the step is taken from the last one (heavy, smooth), which keeps
-        # wheel and body on the same slip in steady acceleration.
-        dvx = state.vx - self._vx_last if self._vx_last is not None else 0.0
-        self._vx_last = state.vx
+        # The spin's implicit damper sees the end of the step; so must its slip. The spin rate
+        # at which the wheel rolls without slip, vx / r, changes with the body's speed and with
+        # the loaded radius (load transfer); its change over the step is taken from the last
+        # one (heavy, smooth), which keeps wheel and body on the same slip while either moves.
+        roll_rate = state.vx / r
+        d_roll = roll_rate - self._roll_rate_last if self._roll_rate_last is not None else 0.0
+        self._roll_rate_last = roll_rate
         if self.transient:
             p_x, p_y = p.relaxation_length_x, p.relaxation_length_y
             self.kappa_state, gain = relax(self.kappa_state, spin * r - state.vx, speed, p_x, step)
             kappa, dkappa_domega = self.kappa_state, r * gain
-            tan_alpha, _ = relax(math.tan(self.alpha_state), state.vy, speed, p_y, step)
+            tan_alpha, dtan_dvy = relax(math.tan(self.alpha_state), state.vy, speed, p_y, step)
             alpha = self.alpha_state = math.atan(tan_alpha)
         else:
             kappa, alpha = state.kappa, state.alpha
             dkappa_domega = r / max(speed, LOW_SPEED)
+            dtan_dvy = 1.0 / max(speed, LOW_SPEED)
+            tan_alpha = state.vy * dtan_dvy          # alpha = atan2(vy, max(|vx|, LOW_SPEED))
         mu = road.mu(state.point[0], state.point[1])
         fx, fy, mz, dfx = fiala_point(p, fz, kappa, alpha, mu)
         my = rolling_resistance_moment(state, p.rolling_resistance, fz)
@@ -326,13 +404,45 @@ class FialaTyre:
         t[0] += moment[0] - m_spin * s[0]
         t[1] += moment[1] - m_spin * s[1]
         t[2] += moment[2] - m_spin * s[2]
+        if self.implicit:
+            # The lateral force's linearisation, d(Fy)/d(vy) = slope d(tan alpha)/d(vy), goes
+            # into the solver as a damper on the lateral velocity of the contact point, along
+            # the contact frame's y axis turning with the carrier (so the steer and yaw over
+            # the step act at its end too); what it applies at the step's start is taken off
+            # the explicit load, as for the spin and the radial load (module notes).
+            c = _lateral_slope(p, fz, tan_alpha, fy) * dtan_dvy
+            c0 = self._lateral
+            if c > 1.25 * c0 or c < 0.5 * c0:
+                self._set_lateral(mbs, c)
+                c0 = c
+            if c0 != 0.0:
+                # At the step's start the damper applies -c0 (y . v_P) y at the contact point
+                # P = C + a: with b = a x y, y . v_P = y . v_C + omega_c . b and its moment
+                # about C is -c0 (y . v_P) b.
+                rot = wheel.rotation
+                ly, lb = self._lateral_axis, self._lateral_moment_arm
+                y0 = rot[0] * ly[0] + rot[1] * ly[1] + rot[2] * ly[2]
+                y1 = rot[3] * ly[0] + rot[4] * ly[1] + rot[5] * ly[2]
+                y2 = rot[6] * ly[0] + rot[7] * ly[1] + rot[8] * ly[2]
+                b0 = rot[0] * lb[0] + rot[1] * lb[1] + rot[2] * lb[2]
+                b1 = rot[3] * lb[0] + rot[4] * lb[1] + rot[5] * lb[2]
+                b2 = rot[6] * lb[0] + rot[7] * lb[1] + rot[8] * lb[2]
+                w = omega_carrier
+                g = c0 * (y0 * velocity[0] + y1 * velocity[1] + y2 * velocity[2]
+                          + w[0] * b0 + w[1] * b1 + w[2] * b2)
+                f[0] += g * y0
+                f[1] += g * y1
+                f[2] += g * y2
+                t[0] += g * b0
+                t[1] += g * b1
+                t[2] += g * b2
         # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade.
         c = r * dfx * dkappa_domega
         wheel.spin_torque += m_spin
-        # The spin change that keeps the slip constant while the body's speed changes by dvx:
-        # omega r = (1 + kappa) vx, so (1 + kappa) dvx / r (nothing for a locked wheel; at
-        # walking pace, where slip is taken against LOW_SPEED, the rolling wheel's dvx / r).
-        wheel.spin_drift = (1.0 + kappa) * dvx / r if speed >= LOW_SPEED else dvx / r
+        # The spin change that keeps the slip constant while the rolling rate vx / r changes by
+        # d_roll: omega r = (1 + kappa) vx, so (1 + kappa) d_roll (nothing for a locked wheel;
+        # at walking pace, where slip is taken against LOW_SPEED, the rolling wheel's d_roll).
+        wheel.spin_drift = (1.0 + kappa) * d_roll if speed >= LOW_SPEED else d_roll
         if abs(spin * r) < LOW_SPEED:
             c += p.rolling_resistance * fz * r / LOW_SPEED
         wheel.spin_damping += c
@@ -396,6 +506,43 @@ class FialaTyre:
             markerNumbers=[mGround, self.wheel.mCentre], stiffness=[0.0] * 3,
             damping=[0.0] * 3, offset=[0.0, 0.0, self._radial_offset],
             visualization=VObjectConnectorCartesianSpringDamper(show=False)))
+
+    def _add_lateral_damper(self, mbs):
+        """The lateral slip's damper: a rigid-body spring-damper (damping only, set by
+        `_set_lateral`) from the carrier's point at the design contact patch to ground. Its
+        joint frame is the carrier's, so the damped direction turns with the wheel."""
+        w = self.wheel
+        c = w.design_centre
+        design = contact_kinematics(c, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), w.local_axis,
+                                    self.params.unloaded_radius, self._road_z)
+        if design.in_contact:
+            arm = tuple(design.point[i] - c[i] for i in range(3))
+        else:
+            arm = (0.0, 0.0, self._road_z - c[2])
+        # In the carrier's frame (its reference orientation is the global one, as for the
+        # wheel's local axis): the design contact point and the contact frame's lateral axis.
+        y = design.y_c
+        self._lateral_axis = y
+        self._lateral_moment_arm = (arm[1] * y[2] - arm[2] * y[1], arm[2] * y[0] - arm[0] * y[2],
+                                    arm[0] * y[1] - arm[1] * y[0])
+        local = [w.local_position[i] + arm[i] for i in range(3)]
+        mContact = mbs.AddMarker(MarkerBodyRigid(bodyNumber=w.carrier, localPosition=local))
+        mGround = mbs.AddMarker(MarkerBodyRigid(bodyNumber=mbs.AddObject(ObjectGround()),
+                                                localPosition=[0.0, 0.0, 0.0]))
+        return mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[mContact, mGround],
+            visualization=VObjectConnectorRigidBodySpringDamper(show=False)))
+
+    def _set_lateral(self, mbs, damping):
+        """Damping [N s/m] of the lateral damper along the contact frame's y axis (in the
+        carrier's frame, so it turns with the wheel's steer and the body's yaw)."""
+        if damping == self._lateral:
+            return
+        y = self._lateral_axis
+        matrix = [[damping * y[i] * y[j] if i < 3 and j < 3 else 0.0 for j in range(6)]
+                  for i in range(6)]
+        mbs.SetObjectParameter(self.oLateral, "damping", matrix)
+        self._lateral = damping
 
     def _set_radial(self, mbs, stiffness, damping):
         """Slopes of the radial spring-damper; re-set only when they move by more than 10 %.

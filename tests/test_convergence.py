@@ -1,0 +1,116 @@
+"""The 100 km/h step steer at the default time step against the same run at a quarter of it
+(every rung), and the roll-stiffness rung's 5 deg step against the linear yaw-sideslip-roll
+model (issue 9).
+
+What made the step steer depend on the step (measured on roll_stiffness, 20 deg; overshoot at
+5 / 2.5 / 1.25 ms: 5.49 / 6.12 / 6.43 % before, 6.88 / 6.79 / 6.76 % after; the module notes of
+tyres/exudyn_element.py have the details):
+
+* The wheel spin's implicit damper was told how far the spin must move over a step to keep the
+  slip from the change of the body's speed only. In a turn the outer wheels' loaded radius
+  shrinks with the load transfer, so they must spin up; unpredicted, the damper did it against
+  the wheel's inertia plus h c (c = r^2 Cs / V, about 300 N m s at 100 km/h: 2.7 times the
+  wheel's own 0.9 kg m^2 at 5 ms). The left-right Fx that spins the wheels up yawed the car
+  back (-150 N m at 5 ms, -100 N m converged, at 20 deg): 1.9 points less overshoot at 5 ms.
+* The lateral force, evaluated at the step's start, reached the equations one full step late
+  (a pre-step load enters generalized-alpha at the step's end): +0.13 points of overshoot per
+  ms of step once the first was fixed (7.40 % at 5 ms against 6.77 % at 0.31 ms). It is now a
+  damper in the solver, turning with the wheel.
+* What stays explicit was held in the global frame while the wheel yawed on: near the limit a
+  steady-state error of order h (60 deg at 80 km/h: steady yaw rate +0.024 % at 5 ms). It is
+  now set in the carrier's frame.
+
+What is left of the difference to the linear model is the tyre model, not the numbers (the
+converged rung, 4.66 % at 5 deg, lies 1.5 points below the model's 6.14 %): slip taken on the
+loaded radius (DESIGN.md) makes the load transfer spin the outer wheels up and the inner ones
+down, and the Fx that does it yaws the car back; the linear model has no wheel spin. Slip on a
+fixed radius gave 6.03 % at 5 ms (5.66 % on R0 - d / 3, a radial tyre's rolling radius), the steady
+state unchanged.
+
+The recorded ``handwheel`` channel is the command set at the start of a step; the hand wheel
+is a position constraint the solver meets at the step's end, so it reaches the command one
+step later. The linear model is compared with the rung's response to the steering it got:
+the road wheels' angle (times the ratio), not the command.
+"""
+import math
+from functools import lru_cache
+
+import numpy as np
+import pytest
+
+from fidelity.deck import load_deck
+from fidelity.simulate import DEFAULT_STEP, simulate
+from manoeuvres import metrics as M
+from manoeuvres.step_steer import STEADY_TOL, StepSteer
+from models import rungs
+from reference_models import fiala_pneumatic_trail
+from test_reference_models import V100, sedan, yaw_roll
+
+STEP_STEER = StepSteer()                      # ISO 7401: 100 km/h, 20 deg, held 4.5 s
+SMALL_STEP = StepSteer(handwheel_deg=5.0)     # 0.1 g: the linear range
+
+
+@lru_cache(maxsize=None)
+def run(rung: str, manoeuvre: StepSteer, step: float):
+    deck = load_deck("sedan")
+    result = simulate(deck, rung, manoeuvre, step=step)
+    assert result.ok and not result.meta["verdict"], result.meta["message"]
+    return result, manoeuvre.metrics(result, deck)
+
+
+@pytest.mark.parametrize("rung", rungs())
+def test_step_steer_at_the_default_step_is_the_quarter_steps(rung):
+    _, coarse = run(rung, STEP_STEER, DEFAULT_STEP)
+    _, fine = run(rung, STEP_STEER, DEFAULT_STEP / 4)
+    assert coarse["steady"] and fine["steady"]
+    assert coarse["overshoot_pct"] == pytest.approx(fine["overshoot_pct"], abs=0.5)
+    for key in ("response_time_s", "peak_response_time_s"):
+        assert coarse[key] == pytest.approx(fine[key], rel=0.03), key
+    # The steady state does not depend on the step.
+    for key in ("yaw_rate_ss_deg_s", "ay_ss_g", "roll_ss_deg"):
+        assert coarse[key] == pytest.approx(fine[key], rel=1e-3), key
+
+
+def yaw_roll_step(handwheel_deg: float, ramp_s: float) -> dict:
+    """ISO 7401 yaw-rate metrics of the linear 3-DOF model of the sedan (the Fiala trail, the
+    body's Ixz), time from 50 % of the ramp (`step_metrics`)."""
+    car = sedan()
+    model = yaw_roll(car, V100, fiala_pneumatic_trail(car["width"]), ixz=car["ixz_s"])
+    return model.step_response(math.radians(handwheel_deg / car["ratio"]), ramp_s,
+                               t_end=4.0).metrics("yaw_rate")
+
+
+def reached_handwheel(result) -> np.ndarray:
+    """The hand-wheel angle the car was steered by [rad]: the front road wheels' mean angle
+    (less its value at the start) times the steering ratio."""
+    road = 0.5 * (result["steer_fl"] + result["steer_fr"])
+    return (road - road[0]) * result.meta["steering_ratio"]
+
+
+def small_step_yaw(command: bool):
+    result, _ = run("roll_stiffness", SMALL_STEP, DEFAULT_STEP)
+    m = SMALL_STEP
+    end_hold = m.start_s + m.ramp_s + m.hold_s
+    steer = result["handwheel"] if command else reached_handwheel(result)
+    return M.step_response(result.time, steer, result["yaw_rate"], (end_hold - 1.0, end_hold),
+                           rel_tol=STEADY_TOL)
+
+
+def test_small_step_overshoot_is_the_yaw_roll_models():
+    model = yaw_roll_step(SMALL_STEP.handwheel_deg, SMALL_STEP.ramp_s)
+    rung = small_step_yaw(command=True)
+    assert rung.overshoot_pct == pytest.approx(100.0 * model["overshoot"], abs=1.5)
+
+
+def test_small_step_response_time_is_the_yaw_roll_models():
+    model = yaw_roll_step(SMALL_STEP.handwheel_deg, SMALL_STEP.ramp_s)
+    rung = small_step_yaw(command=False)
+    assert rung.response_time_s == pytest.approx(model["response_time"], rel=0.05)
+
+
+# The channel records the hand-wheel angle the car has (fidelity/channels.py), not the
+# command a step ahead of it: measured from the channel the response time is the model's.
+def test_small_step_response_time_from_the_channel_is_the_yaw_roll_models():
+    model = yaw_roll_step(SMALL_STEP.handwheel_deg, SMALL_STEP.ramp_s)
+    rung = small_step_yaw(command=True)
+    assert rung.response_time_s == pytest.approx(model["response_time"], rel=0.05)
