@@ -114,3 +114,14 @@ def test_small_step_response_time_from_the_channel_is_the_yaw_roll_models():
     model = yaw_roll_step(SMALL_STEP.handwheel_deg, SMALL_STEP.ramp_s)
     rung = small_step_yaw(command=True)
     assert rung.response_time_s == pytest.approx(model["response_time"], rel=0.05)
+
+
+def test_a_steady_state_that_is_not_steady_says_so(deck):
+    """100 deg of hand wheel at 100 km/h: the car is past its limit and the yaw rate keeps
+    moving over the hold's last second; the metrics say so instead of a steady value."""
+    m = StepSteer(handwheel_deg=100.0)
+    r = simulate(deck, rungs()[0], m)
+    out = m.metrics(r, deck, None)
+    assert out["steady"] == 0.0 and out["yaw_rate_ss_variation_pct"] > 100 * STEADY_TOL
+    calm = StepSteer().metrics(simulate(deck, rungs()[0], StepSteer()), deck, None)
+    assert calm["steady"] == 1.0 and calm["yaw_rate_ss_variation_pct"] < 100 * STEADY_TOL
