@@ -117,5 +117,15 @@ class Manoeuvre:
         return ""
 
     def metrics(self, result, deck, derived) -> dict:
-        """Metric name (with unit) -> value, from a `fidelity.results.Result`."""
+        """Metric name (with unit) -> value, from a run.
+
+        Parameters
+        ----------
+        result : fidelity.results.Result
+            The run (channels and meta).
+        deck : fidelity.deck.Deck
+            The vehicle (wheelbase, width, ...); a manoeuvre may not need it.
+        derived : fidelity.derive.Derived
+            Its derived values; a manoeuvre may not need them.
+        """
         raise NotImplementedError

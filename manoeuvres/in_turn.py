@@ -136,13 +136,7 @@ class InTurn(Manoeuvre):
     def metrics(self, result, deck, derived) -> dict:
         """ISO 7975 / 9816 in-turn metrics at t_n and over the observation.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------

@@ -112,13 +112,7 @@ class LiftOffTurnIn(Manoeuvre):
     def metrics(self, result, deck=None, derived=None) -> dict:
         """Step metrics of the yaw rate, the state at lift-off + delay_s, the speed lost.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck, optional
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived, optional
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------

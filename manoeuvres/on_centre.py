@@ -89,13 +89,7 @@ class OnCentre(Manoeuvre):
     def metrics(self, result, deck=None, derived=None) -> dict:
         """On-centre figures over the whole cycles after the settling ones.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck, optional
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived, optional
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------

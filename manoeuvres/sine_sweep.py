@@ -145,13 +145,7 @@ class SineSweep(Manoeuvre):
     def metrics(self, result, deck=None, derived=None) -> dict:
         """ISO 7401 frequency-response figures of yaw rate and ay per hand-wheel angle.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck, optional
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived, optional
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------

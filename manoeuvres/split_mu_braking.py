@@ -60,13 +60,7 @@ class SplitMuBraking(StraightBraking):
         with it: ``yaw_rate_1s_deg_s``) and at rest, lateral deviation at rest, peak sideslip,
         stopping distance, mean deceleration.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck, optional
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived, optional
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------

@@ -98,13 +98,7 @@ class StraightBraking(Manoeuvre):
     def metrics(self, result, deck=None, derived=None) -> dict:
         """Stopping distance and decelerations, straightness, wheel slip and lock.
 
-        Parameters
-        ----------
-        result : fidelity.results.Result
-        deck : fidelity.deck.Deck, optional
-            Unused; every manoeuvre's metrics take the same arguments.
-        derived : fidelity.derive.Derived, optional
-            Unused.
+        The arguments are `Manoeuvre.metrics`'s.
 
         Returns
         -------
