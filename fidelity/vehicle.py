@@ -140,6 +140,7 @@ class Vehicle:
     inputs: Inputs = field(default_factory=Inputs)
     aero: object = None
     wind: tuple = (0.0, 0.0, 0.0)
+    _tyre_set: object = field(default=None, repr=False, compare=False)
 
     # ------------------------------------------------------------------ what the runner reads
 
@@ -179,8 +180,9 @@ class Vehicle:
         wheels = self.wheels
         for name in WHEELS:
             wheels[name].begin_step()
-        for name in WHEELS:
-            self.tyres[name].update(mbs, step, t)
+        if self._tyre_set is None:
+            self._tyre_set = self._make_tyre_set(mbs)
+        self._tyre_set.update(mbs, step, t)
         self.driveline.apply(mbs, inputs.drive_torque, wheels)
         pedal = inputs.brake_pedal
         capacity = self.derived.brake_capacity
@@ -189,6 +191,17 @@ class Vehicle:
                 scale = inputs.brake_scale.get(name, 1.0)
                 wheels[name].add_friction_torque(pedal * scale * capacity[name], step)
             wheels[name].apply(mbs)
+
+    def _make_tyre_set(self, mbs):
+        """All tyres in one compiled call where the carriers allow (Euler-parameter bodies, as
+        every rung's), else each on its own: the same numbers either way."""
+        from tyres.exudyn_element import TyreSet
+
+        tyres = [self.tyres[name] for name in WHEELS]
+        try:
+            return TyreSet(mbs, tyres)
+        except TypeError:
+            return _EachTyre(tyres)
 
     def set_wind(self, mbs, velocity) -> None:
         """Set the wind: its velocity over the ground [m/s], ground frame (x, y, z; the air's
@@ -253,3 +266,14 @@ class Vehicle:
     def clamp_body(self, mbs) -> None:
         """Fix the body to ground where it stands (before the system is assembled)."""
         self.body.clamp_to_ground(mbs)
+
+
+class _EachTyre:
+    """Tyres updated one by one (`Vehicle._make_tyre_set`'s fallback)."""
+
+    def __init__(self, tyres):
+        self.tyres = tyres
+
+    def update(self, mbs, step: float, t: float | None = None) -> None:
+        for tyre in self.tyres:
+            tyre.update(mbs, step, t)

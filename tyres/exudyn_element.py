@@ -46,6 +46,7 @@ from __future__ import annotations
 import math
 
 import exudyn as exu
+import numpy as np
 from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVector,
                                   MarkerBodyRigid, MarkerNodeCoordinate, Node1D,
                                   NodePointGround, ObjectConnectorCartesianSpringDamper,
@@ -56,10 +57,9 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVec
                                   VObjectConnectorCoordinateSpringDamper,
                                   VObjectConnectorRigidBodySpringDamper)
 
-from tyres.contact import (LOW_SPEED, FlatRoad, Road, contact_kinematics, normal_load,
-                           rolling_resistance_moment, wheel_wrench)
-from tyres.fiala import FialaParameters, camber_slip, fiala_point
-from tyres.transient import relax
+from tyres import kernel
+from tyres.contact import FlatRoad, MuSplitRoad, Road, contact_kinematics
+from tyres.fiala import KERNEL_SIZE, FialaParameters
 
 _OUT = exu.OutputVariableType
 
@@ -262,31 +262,6 @@ class Wheel:
                                        configuration=exu.ConfigurationType.Current).tolist()
 
 
-def _lateral_slope(p: FialaParameters, fz: float, tan_alpha: float, fy: float) -> float:
-    """Slope |dFy/d(tan alpha)| [N] of the Fiala lateral force `fy` [N] returned at load `fz`
-    [N] and slip tan(alpha) [-], at frozen U (the slope the element's lateral damper uses).
-
-    Below the critical slip Fy = -U Fz (1 - H^3) with H = 1 - Ca |tan alpha| / (3 U Fz), so the
-    slope is Ca H^2; H follows from the returned force alone, since
-    |Fy| / (Ca |tan alpha|) = (1 - H^3) / (3 (1 - H)) = (1 + H + H^2) / 3. Sliding (a ratio
-    below 1/3) gives 0; a friction-circle scaling of `fy` lowers the ratio and so the slope.
-    Ca is the load-dependent cornering stiffness; at tan(alpha) -> 0 the slope is Ca.
-    With camber thrust pass the equivalent slip tan(alpha_e) = tan(alpha) + CGAMMA gamma / Ca
-    (`tyres.fiala.camber_slip`): Fy is the same function of it, and d(tan alpha_e) = d(tan alpha).
-    """
-    if fz <= 0.0:
-        return 0.0
-    ca = p.cornering_stiffness(fz)
-    tan_a = abs(tan_alpha)
-    if tan_a < 1e-8:     # below this, 1 - H^3 in the force has too few significant digits
-        return ca
-    q = abs(fy) / (ca * tan_a)
-    if q <= 1.0 / 3.0:
-        return 0.0
-    h = 0.5 * (math.sqrt(12.0 * q - 3.0) - 1.0)
-    return ca * h * h if h < 1.0 else ca
-
-
 class FialaTyre:
     """A Fiala tyre on a `Wheel`, evaluated once per step.
 
@@ -320,8 +295,6 @@ class FialaTyre:
         self.params = params
         self.road = road if road is not None else FlatRoad()
         self.transient = transient and params.relaxation_length_x > 0 and params.relaxation_length_y > 0
-        self.kappa_state = 0.0
-        self.alpha_state = 0.0
         self.fx = self.fy = self.fz = self.mz = 0.0
         self.kappa = self.alpha = self.inclination = 0.0
         self.loaded_radius = params.unloaded_radius
@@ -331,155 +304,104 @@ class FialaTyre:
         self.implicit = implicit
         self.oRadial = self._add_radial_spring(mbs)
         self.oLateral = self._add_lateral_damper(mbs)
-        self._roll_rate_last = None
-        self._radial = (0.0, 0.0)
-        self._lateral = 0.0
+        # The arithmetic's arrays (tyres.kernel); a car's `TyreSet` makes them rows of its own.
+        self.par, self.state, self.kin, self.out = (a[0] for a in kernel.new_arrays(1))
+        self._fill_parameters()
         self._step_start = None        # start time [s] of the step last evaluated, and
         self._at_step_start = None     # the states as they were then (for a retried step)
+
+    def _fill_parameters(self):
+        p, w, par = self.params, self.wheel, self.par
+        par[:KERNEL_SIZE] = p.kernel_array
+        par[kernel.P_R0] = p.unloaded_radius
+        par[kernel.P_KZ] = p.vertical_stiffness
+        par[kernel.P_CZ] = p.vertical_damping
+        par[kernel.P_ROLLING_RESISTANCE] = p.rolling_resistance
+        par[kernel.P_RELAX_X] = p.relaxation_length_x
+        par[kernel.P_RELAX_Y] = p.relaxation_length_y
+        par[kernel.P_TRANSIENT] = 1.0 if self.transient else 0.0
+        par[kernel.P_IMPLICIT] = 1.0 if self.implicit else 0.0
+        par[kernel.P_SPIN_INERTIA] = w.spin_inertia
+        par[kernel.P_ROAD_Z] = self._road_z
+        left, right, y_split = _friction_sides(self.road)
+        par[kernel.P_MU_LEFT], par[kernel.P_MU_RIGHT], par[kernel.P_Y_SPLIT] = left, right, y_split
+        par[kernel.P_RADIAL_OFFSET] = self._radial_offset
+        par[kernel.P_LOCAL_POSITION:kernel.P_LOCAL_POSITION + 3] = w.local_position
+        par[kernel.P_LOCAL_AXIS:kernel.P_LOCAL_AXIS + 3] = w.local_axis
+        par[kernel.P_LATERAL_AXIS:kernel.P_LATERAL_AXIS + 3] = self._lateral_axis
+        par[kernel.P_LATERAL_ARM:kernel.P_LATERAL_ARM + 3] = self._lateral_moment_arm
+
+    def adopt(self, par, state, kin, out):
+        """Keep the kernel's arrays in these rows of a car's arrays from now on (`TyreSet`)."""
+        for mine, theirs in ((self.par, par), (self.state, state), (self.kin, kin), (self.out, out)):
+            theirs[:] = mine
+        self.par, self.state, self.kin, self.out = par, state, kin, out
+
+    @property
+    def kappa_state(self) -> float:
+        """Relaxed slip ratio [-] (transient tyres)."""
+        return float(self.state[kernel.S_KAPPA])
+
+    @property
+    def alpha_state(self) -> float:
+        """Relaxed slip angle [rad] (transient tyres)."""
+        return float(self.state[kernel.S_ALPHA])
+
+    def begin(self, t: float | None):
+        """Note the start `t` [s] of the step about to be evaluated: when the solver rejects a
+        step and solves it again shorter from the same start, the tyre's own states (relaxed
+        slips, the last rolling rate) go back to what they were at that start instead of being
+        integrated twice."""
+        if t is None:
+            return
+        if t == self._step_start:
+            self.state[:kernel.RETRIED] = self._at_step_start
+        else:
+            self._step_start = t
+            self._at_step_start = self.state[:kernel.RETRIED].copy()
 
     def update(self, mbs, step: float, t: float | None = None):
         """Evaluate the tyre at the start of a step of `step` seconds and add its wrench to the wheel.
 
-        `t` [s] is the step's start time: when the solver rejects a step and solves it again
-        shorter from the same start, the tyre's own states (relaxed slips, the last rolling
-        rate) go back to what they were at that start instead of being integrated twice.
+        `t` [s] is the step's start time (see `begin`). The arithmetic is `tyres.kernel.evaluate`;
+        a car evaluates all its tyres in one call instead (`TyreSet`).
         """
-        if t is not None:
-            if t == self._step_start:
-                self.kappa_state, self.alpha_state, self._roll_rate_last = self._at_step_start
-            else:
-                self._step_start = t
-                self._at_step_start = (self.kappa_state, self.alpha_state, self._roll_rate_last)
-        p = self.params
+        self.begin(t)
+        centre, velocity, omega, s, omega_carrier = self.wheel.read(mbs)
+        kin = self.kin
+        kin[kernel.I_CENTRE:kernel.I_CENTRE + 3] = centre
+        kin[kernel.I_VELOCITY:kernel.I_VELOCITY + 3] = velocity
+        kin[kernel.I_OMEGA_CARRIER:kernel.I_OMEGA_CARRIER + 3] = omega_carrier
+        kin[kernel.I_SPIN_RATE] = self.wheel.spin_rate_rel
+        kin[kernel.I_ROTATION:kernel.I_ROTATION + 9] = self.wheel.rotation
+        kernel.evaluate(self.par, self.state, kin, float(step), self.out)
+        self.take(mbs, self.out.tolist())
+
+    def take(self, mbs, out: list, kin=None):
+        """Hand the kernel's `out` (a list) to the wheel and the channels, and re-set the
+        solver's slopes it asks for. `kin` (a list): the kinematics it was evaluated at, when
+        the wheel did not read them itself (`TyreSet`)."""
         wheel = self.wheel
-        centre, velocity, omega, s, omega_carrier = wheel.read(mbs)
-        road = self.road
-        state = contact_kinematics(centre, velocity, omega, s, p.unloaded_radius,
-                                   road.height(centre[0], centre[1]))
-        self.inclination = state.inclination
-        spin = state.spin_rate
-        # Gyroscopic reaction of the spinning wheel on its carrier: -J w (Omega x s).
-        jw = wheel.spin_inertia * spin
-        gyro = (-jw * (omega_carrier[1] * s[2] - omega_carrier[2] * s[1]),
-                -jw * (omega_carrier[2] * s[0] - omega_carrier[0] * s[2]),
-                -jw * (omega_carrier[0] * s[1] - omega_carrier[1] * s[0]))
-        t = wheel.torque
-        t[0] += gyro[0]
-        t[1] += gyro[1]
-        t[2] += gyro[2]
-        if not state.in_contact:
-            self._set_radial(mbs, 0.0, 0.0)
-            self._set_lateral(mbs, 0.0)
-            self._roll_rate_last = None
-            self.fx = self.fy = self.fz = self.mz = 0.0
-            self.kappa = self.alpha = 0.0
-            self.kappa_state = 0.0
-            self.alpha_state = 0.0
-            self.loaded_radius = p.unloaded_radius
-            return
-        fz = normal_load(state, p.vertical_stiffness, p.vertical_damping)
-        height = centre[2] - self._road_z
-        if fz > 0.0 and self.implicit:
-            # d(Fz)/dz = -kz / cos, d(Fz)/d(vz) = -cz / cos (cos of the radius from vertical).
-            inv_cos = state.loaded_radius / height
-            self._set_radial(mbs, p.vertical_stiffness * inv_cos, p.vertical_damping * inv_cos)
-        else:
-            self._set_radial(mbs, 0.0, 0.0)
-        # What the radial spring-damper already applies at this state is taken off the load.
-        k_lin, c_lin = self._radial
-        fz_nz = k_lin * (height - self._radial_offset) + c_lin * velocity[2]
-        r = state.loaded_radius
-        speed = abs(state.vx)
-        # The spin's implicit damper sees the end of the step; so must its slip. The spin rate
-        # at which the wheel rolls without slip, vx / r, changes with the body's speed and with
-        # the loaded radius (load transfer); its change over the step is taken from the last
-        # one (heavy, smooth), which keeps wheel and body on the same slip while either moves.
-        roll_rate = state.vx / r
-        d_roll = roll_rate - self._roll_rate_last if self._roll_rate_last is not None else 0.0
-        self._roll_rate_last = roll_rate
-        if self.transient:
-            p_x, p_y = p.relaxation_length_x, p.relaxation_length_y
-            self.kappa_state, gain = relax(self.kappa_state, spin * r - state.vx, speed, p_x, step)
-            kappa, dkappa_domega = self.kappa_state, r * gain
-            tan_alpha, dtan_dvy = relax(math.tan(self.alpha_state), state.vy, speed, p_y, step)
-            alpha = self.alpha_state = math.atan(tan_alpha)
-        else:
-            kappa, alpha = state.kappa, state.alpha
-            dkappa_domega = r / max(speed, LOW_SPEED)
-            dtan_dvy = 1.0 / max(speed, LOW_SPEED)
-            tan_alpha = state.vy * dtan_dvy          # alpha = atan2(vy, max(|vx|, LOW_SPEED))
-        mu = road.mu(state.point[0], state.point[1])
-        # Camber thrust: ISO 8855 inclination gamma = -inclination (> 0 top to the right, so
-        # a wheel leaning left, top to +y, is pushed to +y; tyres.fiala). It comes from rolling
-        # (the tread's path curves in the leaning contact patch), so it fades in over LOW_SPEED
-        # of tread speed as the rolling resistance does: none at rest or on a locked wheel.
-        # Not relaxed by the transient option (which acts on the slips).
-        tread = abs(spin * r)
-        gamma = -self.inclination if tread >= LOW_SPEED else -self.inclination * tread / LOW_SPEED
-        fx, fy, mz, dfx = fiala_point(p, fz, kappa, alpha, mu, gamma)
-        my = rolling_resistance_moment(state, p.rolling_resistance, fz)
-        force, moment = wheel_wrench(state, centre, s, fx, fy, fz, mz, my)
-        # The moment's spin component drives the spin node; the rest is borne by the carrier.
-        m_spin = moment[0] * s[0] + moment[1] * s[1] + moment[2] * s[2]
-        f = wheel.force
-        f[0] += force[0]
-        f[1] += force[1]
-        f[2] += force[2] + fz_nz
-        t[0] += moment[0] - m_spin * s[0]
-        t[1] += moment[1] - m_spin * s[1]
-        t[2] += moment[2] - m_spin * s[2]
-        if self.implicit:
-            # The lateral force's linearisation, d(Fy)/d(vy) = slope d(tan alpha)/d(vy), goes
-            # into the solver as a damper on the lateral velocity of the contact point, along
-            # the contact frame's y axis turning with the carrier (so the steer and yaw over
-            # the step act at its end too); what it applies at the step's start is taken off
-            # the explicit load, as for the spin and the radial load (module notes).
-            c = _lateral_slope(p, fz, tan_alpha + camber_slip(p, fz, gamma), fy) * dtan_dvy
-            c0 = self._lateral
-            if c > 1.25 * c0 or c < 0.5 * c0:
-                self._set_lateral(mbs, c)
-                c0 = c
-            if c0 != 0.0:
-                # At the step's start the damper applies -c0 (y . v_P) y at the contact point
-                # P = C + a: with b = a x y, y . v_P = y . v_C + omega_c . b and its moment
-                # about C is -c0 (y . v_P) b.
-                rot = wheel.rotation
-                ly, lb = self._lateral_axis, self._lateral_moment_arm
-                y0 = rot[0] * ly[0] + rot[1] * ly[1] + rot[2] * ly[2]
-                y1 = rot[3] * ly[0] + rot[4] * ly[1] + rot[5] * ly[2]
-                y2 = rot[6] * ly[0] + rot[7] * ly[1] + rot[8] * ly[2]
-                b0 = rot[0] * lb[0] + rot[1] * lb[1] + rot[2] * lb[2]
-                b1 = rot[3] * lb[0] + rot[4] * lb[1] + rot[5] * lb[2]
-                b2 = rot[6] * lb[0] + rot[7] * lb[1] + rot[8] * lb[2]
-                w = omega_carrier
-                g = c0 * (y0 * velocity[0] + y1 * velocity[1] + y2 * velocity[2]
-                          + w[0] * b0 + w[1] * b1 + w[2] * b2)
-                f[0] += g * y0
-                f[1] += g * y1
-                f[2] += g * y2
-                t[0] += g * b0
-                t[1] += g * b1
-                t[2] += g * b2
-        # d(m_spin)/d(omega) = -r dFx/dkappa dkappa/domega = -c, plus the rolling resistance fade.
-        # Past the peak the tangent dFx/dkappa falls towards zero while the force stays near
-        # U Fz: held over the step, that force then throws the slip past zero and back
-        # (a spin chatter of +-0.3 slip on the linkage's driven wheels at 12 km/h). The secant
-        # Fx / kappa, where larger, keeps the step from overshooting; what the damper applies
-        # at the step's start is taken off, so a steady state is the same either way.
-        if kappa != 0.0:
-            dfx = max(dfx, fx / kappa)
-        c = r * dfx * dkappa_domega
-        wheel.spin_torque += m_spin
-        # The spin change that keeps the slip constant while the rolling rate vx / r changes by
-        # d_roll: omega r = (1 + kappa) vx, so (1 + kappa) d_roll (nothing for a locked wheel;
-        # at walking pace, where slip is taken against LOW_SPEED, the rolling wheel's d_roll).
-        wheel.spin_drift = (1.0 + kappa) * d_roll if speed >= LOW_SPEED else d_roll
-        if abs(spin * r) < LOW_SPEED:
-            c += p.rolling_resistance * fz * r / LOW_SPEED
-        wheel.spin_damping += c
-        self.fx, self.fy, self.fz, self.mz = fx, fy, fz, mz
-        self.kappa, self.alpha = kappa, alpha
-        self.loaded_radius = r
+        if kin is not None:
+            wheel.rotation = kin[kernel.I_ROTATION:kernel.I_ROTATION + 9]
+            wheel.spin_rate_rel = kin[kernel.I_SPIN_RATE]
+            wheel.spin_axis = tuple(out[kernel.O_SPIN_AXIS:kernel.O_SPIN_AXIS + 3])
+        # The tyre is the step's first contributor: brakes and driveline add to what it sets.
+        wheel.force = out[kernel.O_FORCE:kernel.O_FORCE + 3]
+        wheel.torque = out[kernel.O_TORQUE:kernel.O_TORQUE + 3]
+        wheel.spin_torque = out[kernel.O_SPIN_TORQUE]
+        wheel.spin_damping = out[kernel.O_SPIN_DAMPING]
+        wheel.spin_drift = out[kernel.O_SPIN_DRIFT]
+        self.fx, self.fy, self.fz, self.mz = out[kernel.O_FX:kernel.O_MZ + 1]
+        self.kappa, self.alpha = out[kernel.O_KAPPA], out[kernel.O_ALPHA]
+        self.inclination = out[kernel.O_INCLINATION]
+        self.loaded_radius = out[kernel.O_LOADED_RADIUS]
+        if out[kernel.O_SET_RADIAL]:
+            state = self.state
+            mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, float(state[kernel.S_RADIAL_K])])
+            mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, float(state[kernel.S_RADIAL_C])])
+        if out[kernel.O_SET_LATERAL]:
+            self._set_lateral(mbs, float(self.state[kernel.S_LATERAL_C]))
 
     def static_support(self, mbs, active: bool):
         """Make the radial spring stand in for the whole tyre in a static solve, or hand it back.
@@ -499,7 +421,7 @@ class FialaTyre:
         else:
             mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, 0.0])
             mbs.SetObjectParameter(self.oRadial, "offset", [0.0, 0.0, self._radial_offset])
-        self._radial = (0.0, 0.0)
+        self.state[kernel.S_RADIAL_K] = self.state[kernel.S_RADIAL_C] = 0.0
 
     def rolling_radius(self, mbs) -> float:
         """Radius the wheel rolls on without slip at its current height [m] (the loaded
@@ -567,23 +489,62 @@ class FialaTyre:
     def _set_lateral(self, mbs, damping):
         """Damping [N s/m] of the lateral damper along the contact frame's y axis (in the
         carrier's frame, so it turns with the wheel's steer and the body's yaw)."""
-        if damping == self._lateral:
-            return
         y = self._lateral_axis
         matrix = [[damping * y[i] * y[j] if i < 3 and j < 3 else 0.0 for j in range(6)]
                   for i in range(6)]
         mbs.SetObjectParameter(self.oLateral, "damping", matrix)
-        self._lateral = damping
 
-    def _set_radial(self, mbs, stiffness, damping):
-        """Slopes of the radial spring-damper; re-set only when they move by more than 10 %.
 
-        Any slopes are consistent (what the connector applies at the step's start is taken off
-        the explicit load); they only decide how implicitly the radial load is integrated.
-        """
-        k0, c0 = self._radial
-        if (abs(stiffness - k0) > 0.1 * k0 or abs(damping - c0) > 0.1 * c0
-                or (stiffness == 0.0) != (k0 == 0.0)):
-            mbs.SetObjectParameter(self.oRadial, "stiffness", [0.0, 0.0, stiffness])
-            mbs.SetObjectParameter(self.oRadial, "damping", [0.0, 0.0, damping])
-            self._radial = (stiffness, damping)
+def _friction_sides(road) -> tuple[float, float, float]:
+    """The road's friction as the kernel takes it: left of, right of and the line y [m]."""
+    if isinstance(road, MuSplitRoad):
+        return road.mu_left, road.mu_right, road.y_split
+    if isinstance(road, FlatRoad):
+        return road.mu_scale, road.mu_scale, 0.0
+    raise TypeError(f"{type(road).__name__}: the tyre takes a FlatRoad or a MuSplitRoad")
+
+
+class TyreSet:
+    """A car's tyres evaluated together: the system's coordinates read in two calls and every
+    tyre's arithmetic in one compiled call (`tyres.kernel.evaluate_all`), the same numbers as
+    each tyre's `FialaTyre.update`.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The assembled system.
+    tyres : sequence of FialaTyre
+        The tyres, each on a wheel whose carrier is a rigid body with an Euler-parameter node.
+    """
+
+    def __init__(self, mbs, tyres):
+        self.tyres = list(tyres)
+        self.par, self.state, self.kin, self.out = kernel.new_arrays(len(self.tyres))
+        self.index = np.zeros((len(self.tyres), 2), dtype=np.int64)
+        for i, tyre in enumerate(self.tyres):
+            node = mbs.GetObject(tyre.wheel.carrier)["nodeNumber"]
+            data = mbs.GetNode(node)
+            if data["nodeType"] != "RigidBodyEP":
+                raise TypeError(f"wheel {tyre.wheel.name}: its carrier's node is a "
+                                f"{data['nodeType']}, the set reads Euler parameters")
+            tyre.adopt(self.par[i], self.state[i], self.kin[i], self.out[i])
+            self.par[i, kernel.P_REFERENCE:kernel.P_REFERENCE + 7] = data["referenceCoordinates"]
+            self.index[i] = (mbs.GetNodeODE2Index(node), mbs.GetNodeODE2Index(tyre.wheel.nSpin))
+        self._data = mbs.systemData
+        self._step_start = None
+        self._at_step_start = None
+
+    def update(self, mbs, step: float, t: float | None = None):
+        """Every tyre's `FialaTyre.update` for a step of `step` [s] starting at `t` [s]."""
+        state = self.state
+        if t is not None:
+            if t == self._step_start:       # a retried step: the tyres' states as at its start
+                state[:, :kernel.RETRIED] = self._at_step_start
+            else:
+                self._step_start = t
+                self._at_step_start = state[:, :kernel.RETRIED].copy()
+        data = self._data
+        kernel.evaluate_all(data.GetODE2Coordinates(), data.GetODE2Coordinates_t(), self.index,
+                            self.par, state, self.kin, float(step), self.out)
+        for tyre, out, kin in zip(self.tyres, self.out.tolist(), self.kin.tolist()):
+            tyre.take(mbs, out, kin)

@@ -90,10 +90,10 @@ zero for S >= 1 or UMIN = UMAX, and otherwise lowering the slope (U falls as |ka
 past the friction peak it makes the full slope negative, and with it the element's implicit
 spin damper. The slope at frozen U is >= the full one, on the stable side of the coupling.
 
-One scalar implementation in plain floats (`fiala_point`) serves the simulation's hot path,
-where a numpy call on four numbers costs more than the arithmetic; `fiala_forces` broadcasts
-that same function over arrays for rigs, plots and tests, so there is only one copy of the
-equations to get right.
+One scalar implementation (`fiala_kernel`, on the parameters as a float array) serves the
+simulation's compiled step (`tyres.kernel`) and, through `fiala_point`, everything else;
+`fiala_forces` broadcasts it over arrays for rigs, plots and tests, so there is only one copy
+of the equations to get right.
 """
 from __future__ import annotations
 
@@ -101,6 +101,8 @@ import math
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
+
+from tyres.jit import njit
 
 
 class TyreParameterError(ValueError):
@@ -226,6 +228,20 @@ class FialaParameters:
         ADAMS Fiala) when that is None."""
         return self.width / 3.0 if self.pneumatic_trail is None else self.pneumatic_trail
 
+    @property
+    def kernel_array(self) -> np.ndarray:
+        """The parameters `fiala_kernel` reads, as a float64 array (indices ``K_*``), made once."""
+        cached = self.__dict__.get("_kernel_array")
+        if cached is None:
+            arm = self.width if self.pneumatic_trail is None else 3.0 * self.pneumatic_trail
+            cached = np.array([self.umax, self.umin, self.cslip, self.calpha, self.fz_nominal,
+                               self.calpha_load_exponent, arm, self.cgamma,
+                               1.0 if self.camber_thrust == "ON" else 0.0,
+                               1.0 if self.combined_slip == "ELLIPSE" else 0.0])
+            cached.flags.writeable = False
+            object.__setattr__(self, "_kernel_array", cached)   # a frozen dataclass
+        return cached
+
     def as_dict(self) -> dict:
         """Parameters by field name, SI units."""
         return asdict(self)
@@ -286,17 +302,39 @@ def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
         Slope of the returned fx in kappa at this point [N], at frozen U (for the implicit
         spin coupling; module notes).
     """
+    return fiala_kernel(p.kernel_array, float(fz), float(kappa), float(alpha), float(road_mu),
+                        float(gamma))
+
+
+# The tyre's parameters as the compiled step reads them (`FialaParameters.kernel_array`).
+K_UMAX, K_UMIN, K_CSLIP, K_CALPHA, K_FZ_NOMINAL, K_CALPHA_EXPONENT, K_ARM, K_CGAMMA, \
+    K_CAMBER_ON, K_ELLIPSE = range(10)
+KERNEL_SIZE = 10
+
+
+@njit
+def cornering_stiffness_kernel(par, fz):
+    """`FialaParameters.cornering_stiffness` on the parameter array [N/rad]."""
+    if par[K_CALPHA_EXPONENT] == 0.0 or fz <= 0.0:
+        return par[K_CALPHA]
+    return par[K_CALPHA] * (fz / par[K_FZ_NOMINAL]) ** par[K_CALPHA_EXPONENT]
+
+
+@njit
+def fiala_kernel(par, fz, kappa, alpha, road_mu, gamma):
+    """`fiala_point` on the parameter array: the one copy of the equations."""
     if fz <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     tan_a = math.tan(alpha)
     s = math.sqrt(kappa * kappa + tan_a * tan_a)
     if s > 1.0:
         s = 1.0
-    ufz = (p.umax - (p.umax - p.umin) * s) * road_mu * fz
+    umax = par[K_UMAX]
+    ufz = (umax - (umax - par[K_UMIN]) * s) * road_mu * fz
     if ufz <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
 
-    cs = p.cslip
+    cs = par[K_CSLIP]
     abs_k = abs(kappa)
     if abs_k < 0.5 * ufz / cs:
         fx = cs * kappa
@@ -305,14 +343,15 @@ def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
         fx = math.copysign(ufz - ufz * ufz / (4.0 * abs_k * cs), kappa)
         dfx = ufz * ufz / (4.0 * abs_k * abs_k * cs)
 
-    ca = p.cornering_stiffness(fz)
+    ca = cornering_stiffness_kernel(par, fz)
     # Arm of the aligning moment: 3 t0, or W (the ADAMS Fiala, t0 = W / 3) (module notes).
-    arm = p.width if p.pneumatic_trail is None else 3.0 * p.pneumatic_trail
+    arm = par[K_ARM]
     abs_tan = abs(tan_a)
-    if gamma != 0.0 and p.cgamma != 0.0 and p.camber_thrust == "ON":
+    cgamma = par[K_CGAMMA]
+    if gamma != 0.0 and cgamma != 0.0 and par[K_CAMBER_ON] != 0.0:
         # Camber thrust as an equivalent slip, tan(alpha_e) = tan(alpha) + CGAMMA gamma / Ca,
         # saturating with the Fiala curve; Mz keeps the slip angle's share (module notes).
-        tan_e = tan_a + p.cgamma * gamma / ca
+        tan_e = tan_a + cgamma * gamma / ca
         abs_e = abs(tan_e)
         if ca * abs_e < 3.0 * ufz:
             h = 1.0 - ca * abs_e / (3.0 * ufz)
@@ -330,7 +369,7 @@ def fiala_point(p: FialaParameters, fz: float, kappa: float, alpha: float,
     else:
         fy = -math.copysign(ufz, alpha)
         mz = 0.0
-    if p.combined_slip == "ELLIPSE":
+    if par[K_ELLIPSE] != 0.0:
         f2 = fx * fx + fy * fy
         if f2 > ufz * ufz:
             # Friction circle: scale the resultant back onto |F| = U Fz (module notes).
