@@ -34,7 +34,11 @@ THIN = 4                       # keep every 4th sample (20 ms at the default ste
 MAX_SAMPLES = 400              # ... or fewer: a long run (a coast-down) at most this many
 METRIC_RTOL = 1e-3
 TIME_METRIC_ATOL = 0.0051      # one step: a response time may move by a sample
-CHANNEL_TOL = 0.01             # of the channel's range in the baseline
+CHANNEL_TOL = 0.01             # of the channel's range in the baseline, but never less than
+# what the channel resolves [SI]: a straight run's yaw rate spans 1e-11 rad/s of round-off, and
+# 1 % of that is no tolerance at all (a reordered sum moves it).
+CHANNEL_FLOOR = {"yaw_rate": 1e-4, "ay": 1e-3, "roll": 1e-5, "sideslip": 1e-5, "vx": 1e-3,
+                 "fz_fl": 1.0, "fz_rr": 1.0}
 VARIATION_ATOL = 0.01          # [%] on a steady state's variation
 
 
@@ -156,7 +160,7 @@ def compare(current: dict, baseline: dict) -> list[str]:
             value = np.asarray(now[c][:n])
             span = max(float(np.ptp(ref)), 1e-12)
             worst = float(np.max(np.abs(value - ref))) if n else 0.0
-            if worst > CHANNEL_TOL * span:
+            if worst > max(CHANNEL_TOL * span, CHANNEL_FLOOR[c]):
                 problems.append(f"{rung}.{c}: differs by {worst:.3g} ({100 * worst / span:.1f} % "
                                 f"of its range)")
     return problems

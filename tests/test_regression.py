@@ -59,3 +59,20 @@ def test_a_perturbed_deck_fails_with_a_readable_diff(current):
     assert "baseline" in line and line.endswith("%)")
     text = format_cases([CaseResult(name, heavier, current[name], problems)])
     assert text.splitlines()[0] == f"{name}: REGRESSION" and "  linkage.roll_ss_deg" in text
+
+
+def test_a_channel_at_round_off_is_judged_by_what_it_resolves(current):
+    """A straight run's yaw rate spans round-off (1e-11 rad/s): another summation order moves it
+    by all of its range, which is no regression; a real yaw of 0.01 deg/s would be."""
+    from fidelity.regression import CHANNEL_FLOOR
+
+    name = CASES[0][0]
+    base = copy.deepcopy(current[name])
+    channels = base["channels"]["roll_stiffness"]
+    channels["yaw_rate"] = [1e-11 * (i % 2) for i in range(len(channels["time"]))]
+    noisy = copy.deepcopy(base)
+    noisy["channels"]["roll_stiffness"]["yaw_rate"] = [1e-11 * ((i + 1) % 2) for i in range(len(channels["time"]))]
+    assert compare(noisy, base) == []
+    drifted = copy.deepcopy(base)
+    drifted["channels"]["roll_stiffness"]["yaw_rate"][-1] = 2 * CHANNEL_FLOOR["yaw_rate"]
+    assert any("roll_stiffness.yaw_rate" in p for p in compare(drifted, base))
