@@ -83,8 +83,10 @@ class Rig:
             wheel.begin_step()
             fy = (lateral or {}).get(name, 0.0)
             radius = wheel.design_centre[2] - tyre.road_height
+            # In the carrier's frame, which is the global one at the design position the rig
+            # holds the wheel near: (P - C) x F with P - C = (0, 0, -radius).
             wheel.force[1] = fy
-            wheel.torque[0] = radius * fy      # (P - C) x F with P - C = (0, 0, -radius)
+            wheel.torque[0] = radius * fy
             wheel.apply(mbs)
         solve_static(mbs, self.settings, what=f"K&C rig: static solve at travel {travel}")
         start_from_current(mbs)       # the next position starts from this one

@@ -24,6 +24,7 @@ from fidelity.derive import Derived, axle_of
 from fidelity.kinematics import spin_axis
 from fidelity.vehicle import BodyState, BuildOptions, Vehicle
 from models.aero import AeroLoads
+from tyres import kernel
 from tyres.exudyn_element import FialaTyre, Wheel
 
 # Euler parameters: no spinning rigid bodies here (wheel spin is a node), so no numerical
@@ -92,15 +93,24 @@ class Chassis:
                 inertia = inertia - point(mass, np.asarray(p) - cg)
             m, cg = m_rest, cg_rest
         self.body = rigid_body(mbs, "chassis", m, inertia, cg, bodies)
+        self._node_index = None    # where its node sits in the ODE2 vectors, once assembled
         self.cg = cg
 
     def state(self, mbs) -> BodyState:
-        b = self.body
-        return BodyState(mbs.GetObjectOutputBody(b, _OUT.Position, _ORIGIN).tolist(),
-                         mbs.GetObjectOutputBody(b, _OUT.Velocity, _ORIGIN).tolist(),
-                         mbs.GetObjectOutputBody(b, _OUT.Acceleration, _ORIGIN).tolist(),
-                         mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, _ORIGIN).tolist(),
-                         mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, _ORIGIN).tolist())
+        # From the system's coordinate vectors in one compiled call (three reads instead of
+        # five, none of them per quantity: issue 13); tests/test_tyre_kernel.py holds it
+        # equal to Exudyn's own outputs.
+        if self._node_index is None:
+            node = mbs.GetObject(self.body)["nodeNumber"]
+            self._node_index = mbs.GetNodeODE2Index(node)
+            self._reference = np.array(mbs.GetNode(node)["referenceCoordinates"], dtype=float)
+            self._state = np.zeros(kernel.BODY_SIZE)
+        data = mbs.systemData
+        kernel.body_state(data.GetODE2Coordinates(), data.GetODE2Coordinates_t(),
+                          data.GetODE2Coordinates_tt(), self._node_index, self._reference,
+                          self._state)
+        o = self._state.tolist()
+        return BodyState(o[0:3], o[3:6], o[6:9], o[9:12], o[12:21])
 
     def kick(self, mbs, velocity) -> None:
         """Add `velocity` [m/s] to the body's translational velocity in the start state."""

@@ -120,3 +120,17 @@ def test_a_retried_step_starts_from_the_same_tyre_states():
     again = tyre_set.state[:, :kernel.RETRIED].copy()
     tyre_set.update(mbs, 0.0025, 0.005)
     np.testing.assert_array_equal(tyre_set.state[:, :kernel.RETRIED], again)
+
+
+@pytest.mark.parametrize("rung", ["roll_stiffness", "linkage"])
+def test_body_state_matches_exudyns_outputs(rung):
+    SC, mbs, vehicle = _generic_state(rung)
+    data = mbs.systemData
+    a = np.random.default_rng(5).normal(0.0, 3.0, len(data.GetODE2Coordinates()))
+    data.SetODE2Coordinates_tt(a.tolist())
+    b = vehicle.body.body
+    state = vehicle.body_state(mbs)
+    for value, output in zip(state, (_OUT.Position, _OUT.Velocity, _OUT.Acceleration,
+                                     _OUT.AngularVelocity, _OUT.RotationMatrix)):
+        np.testing.assert_allclose(value, mbs.GetObjectOutputBody(b, output, [0.0, 0.0, 0.0]),
+                                   rtol=0, atol=1e-12)

@@ -96,13 +96,13 @@ class Wheel:
 
     Notes
     -----
-    Each step, contributors (tyre, brake) add to ``force``, ``torque`` (on the carrier, global
-    frame), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; the tyre
+    Each step, contributors (tyre, brake) add to ``force``, ``torque`` (on the carrier, in its
+    frame at the step's start: 3 floats each), ``spin_torque`` [N m] and ``spin_damping`` [N m s/rad] after `begin_step`; the tyre
     sets ``spin_drift`` [rad/s], the change of spin rate over the step at which its slip would
     stay constant. `apply` hands them to Exudyn: the spin torque over the step is
     spin_torque - c_a (omega_end - omega - spin_drift), c_a the applied damping; force and
     torque turn with the carrier over the step. ``rotation`` is the carrier's rotation matrix
-    (9 floats, row by row) at the last `read`.
+    (9 floats, row by row) at the last `read` or tyre evaluation.
     """
 
     def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
@@ -176,21 +176,14 @@ class Wheel:
     def apply(self, mbs):
         """Hand this step's contributions to Exudyn.
 
-        Force and torque are handed over in the carrier's frame (at its orientation of the last
-        `read`), so that over the step they turn with it, as the tyre's contact frame does.
+        Force and torque are in the carrier's frame (the tyre turns them there at the step's
+        start), so that over the step they turn with it, as the tyre's contact frame does.
         Held in the global frame they lagged the wheel by its rotation over the step, yaw rate
         times step: a steady-state error of order h (roll_stiffness, 60 deg step at 80 km/h,
         0.68 g: steady yaw rate +0.024 % at 5 ms against 1.25 ms, sideslip +0.20 %; now 0.001 %).
         """
-        rot, f, t = self.rotation, self.force, self.torque
-        mbs.SetLoadParameter(self.lForce, "loadVector",
-                             [rot[0] * f[0] + rot[3] * f[1] + rot[6] * f[2],
-                              rot[1] * f[0] + rot[4] * f[1] + rot[7] * f[2],
-                              rot[2] * f[0] + rot[5] * f[1] + rot[8] * f[2]])
-        mbs.SetLoadParameter(self.lTorque, "loadVector",
-                             [rot[0] * t[0] + rot[3] * t[1] + rot[6] * t[2],
-                              rot[1] * t[0] + rot[4] * t[1] + rot[7] * t[2],
-                              rot[2] * t[0] + rot[5] * t[1] + rot[8] * t[2]])
+        mbs.SetLoadParameter(self.lForce, "loadVector", self.force)
+        mbs.SetLoadParameter(self.lTorque, "loadVector", self.torque)
         # The applied damping c_a need not equal the linearisation c: the explicit part is
         # corrected so that the torque over the step is T - c_a (omega_end - omega - drift),
         # exact in steady acceleration for any c_a, stable for c_a > c / 2. Keeping c_a fixed
@@ -237,8 +230,8 @@ class Wheel:
         else:
             torque = -math.copysign(capacity, free_rate)
         self.spin_torque += torque
-        # The reaction acts on the carrier about the spin axis.
-        s = self.spin_axis
+        # The reaction acts on the carrier about the spin axis (its frame: `apply`).
+        s = self.local_axis
         self.torque[0] -= torque * s[0]
         self.torque[1] -= torque * s[1]
         self.torque[2] -= torque * s[2]

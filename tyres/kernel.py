@@ -50,7 +50,7 @@ I_ROTATION = 10                  # 9: the carrier's rotation matrix, row by row
 KIN_SIZE = 19
 
 # out
-O_FORCE, O_TORQUE = 0, 3         # on the carrier, global frame [N], [N m]
+O_FORCE, O_TORQUE = 0, 3         # on the carrier, in its frame [N], [N m]
 O_SPIN_TORQUE, O_SPIN_DAMPING, O_SPIN_DRIFT, O_FX, O_FY, O_FZ, O_MZ, O_KAPPA, O_ALPHA, \
     O_INCLINATION, O_LOADED_RADIUS, O_SET_RADIAL, O_SET_LATERAL = range(6, 19)
 O_SPIN_AXIS = 19                 # 3: global
@@ -107,6 +107,17 @@ def _radial_changed(k, c, k0, c0):
 
 
 @njit
+def _to_carrier(kin, out, at):
+    """out[at:at + 3] from the global frame into the carrier's (R^T v): loads set in the
+    carrier's frame turn with it over the step, as the tyre's contact frame does."""
+    r = I_ROTATION
+    x, y, z = out[at], out[at + 1], out[at + 2]
+    out[at] = kin[r] * x + kin[r + 3] * y + kin[r + 6] * z
+    out[at + 1] = kin[r + 1] * x + kin[r + 4] * y + kin[r + 7] * z
+    out[at + 2] = kin[r + 2] * x + kin[r + 5] * y + kin[r + 8] * z
+
+
+@njit
 def evaluate(par, state, kin, step, out):
     """One tyre at the start of a step of `step` [s]: fills `out`, advances `state`."""
     cy, cz = kin[I_CENTRE + 1], kin[I_CENTRE + 2]
@@ -152,6 +163,7 @@ def evaluate(par, state, kin, step, out):
         state[S_KAPPA] = 0.0
         state[S_ALPHA] = 0.0
         out[O_LOADED_RADIUS] = r0
+        _to_carrier(kin, out, O_TORQUE)
         return
     # Contact frame x_c = s x n / |s x n|, y_c = n x x_c; contact point below the centre in
     # the wheel plane (tyres.contact).
@@ -273,6 +285,8 @@ def evaluate(par, state, kin, step, out):
         c_spin += par[P_ROLLING_RESISTANCE] * fz * loaded_radius / LOW_SPEED
     out[O_SPIN_TORQUE] = m_spin
     out[O_SPIN_DAMPING] = c_spin
+    _to_carrier(kin, out, O_FORCE)
+    _to_carrier(kin, out, O_TORQUE)
     out[O_FX] = fx
     out[O_FY] = fy
     out[O_FZ] = fz
@@ -287,30 +301,36 @@ from tyres.fiala import K_CAMBER_ON as P_CAMBER_SLOT, K_CGAMMA as P_CGAMMA_SLOT 
 
 
 @njit
+def _rotation_and_omega(q, v, k, ref, at, dest, r):
+    """The rotation matrix of the Euler-parameter node whose ODE2 coordinates start at `k`
+    (reference coordinates ``ref[at:at + 7]``) into ``dest[r:r + 9]`` (row by row, as Exudyn
+    forms it from unit parameters), and its global angular velocity omega = 2 G(e) e_dot."""
+    e0 = ref[at + 3] + q[k + 3]
+    e1 = ref[at + 4] + q[k + 4]
+    e2 = ref[at + 5] + q[k + 5]
+    e3 = ref[at + 6] + q[k + 6]
+    dest[r] = 1.0 - 2.0 * (e2 * e2 + e3 * e3)
+    dest[r + 1] = 2.0 * (e1 * e2 - e0 * e3)
+    dest[r + 2] = 2.0 * (e1 * e3 + e0 * e2)
+    dest[r + 3] = 2.0 * (e1 * e2 + e0 * e3)
+    dest[r + 4] = 1.0 - 2.0 * (e1 * e1 + e3 * e3)
+    dest[r + 5] = 2.0 * (e2 * e3 - e0 * e1)
+    dest[r + 6] = 2.0 * (e1 * e3 - e0 * e2)
+    dest[r + 7] = 2.0 * (e2 * e3 + e0 * e1)
+    dest[r + 8] = 1.0 - 2.0 * (e1 * e1 + e2 * e2)
+    d0, d1, d2, d3 = v[k + 3], v[k + 4], v[k + 5], v[k + 6]
+    return (2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3),
+            2.0 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3),
+            2.0 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3))
+
+
+@njit
 def carrier_kinematics(q, v, k, par, spin_index, kin):
     """Fill `kin` with the wheel's kinematics from the ODE2 coordinates `q` and velocities `v`;
     the carrier's node (Euler parameters, as every rung's bodies) starts at index `k`."""
     ref = P_REFERENCE
-    e0 = par[ref + 3] + q[k + 3]
-    e1 = par[ref + 4] + q[k + 4]
-    e2 = par[ref + 5] + q[k + 5]
-    e3 = par[ref + 6] + q[k + 6]
-    # Rotation matrix as Exudyn forms it from (unit) Euler parameters.
     r = I_ROTATION
-    kin[r] = 1.0 - 2.0 * (e2 * e2 + e3 * e3)
-    kin[r + 1] = 2.0 * (e1 * e2 - e0 * e3)
-    kin[r + 2] = 2.0 * (e1 * e3 + e0 * e2)
-    kin[r + 3] = 2.0 * (e1 * e2 + e0 * e3)
-    kin[r + 4] = 1.0 - 2.0 * (e1 * e1 + e3 * e3)
-    kin[r + 5] = 2.0 * (e2 * e3 - e0 * e1)
-    kin[r + 6] = 2.0 * (e1 * e3 - e0 * e2)
-    kin[r + 7] = 2.0 * (e2 * e3 + e0 * e1)
-    kin[r + 8] = 1.0 - 2.0 * (e1 * e1 + e2 * e2)
-    # Global angular velocity omega = 2 G(e) e_dot.
-    d0, d1, d2, d3 = v[k + 3], v[k + 4], v[k + 5], v[k + 6]
-    ox = 2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3)
-    oy = 2.0 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3)
-    oz = 2.0 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3)
+    ox, oy, oz = _rotation_and_omega(q, v, k, par, ref, kin, r)
     kin[I_OMEGA_CARRIER] = ox
     kin[I_OMEGA_CARRIER + 1] = oy
     kin[I_OMEGA_CARRIER + 2] = oz
@@ -325,6 +345,26 @@ def carrier_kinematics(q, v, k, par, spin_index, kin):
     kin[I_VELOCITY + 1] = v[k + 1] + oz * ax - ox * az
     kin[I_VELOCITY + 2] = v[k + 2] + ox * ay - oy * ax
     kin[I_SPIN_RATE] = v[spin_index]
+
+
+# body_state's out: position, velocity, acceleration, angular velocity (3 each), rotation (9)
+B_POSITION, B_VELOCITY, B_ACCELERATION, B_OMEGA, B_ROTATION = 0, 3, 6, 9, 12
+BODY_SIZE = 21
+
+
+@njit
+def body_state(q, v, a, k, ref, out):
+    """A rigid body's state at its reference point (`B_*` in `out`) from the ODE2 coordinates,
+    velocities and accelerations; its Euler-parameter node starts at `k`, ``ref`` holds the
+    node's 7 reference coordinates."""
+    ox, oy, oz = _rotation_and_omega(q, v, k, ref, 0, out, B_ROTATION)
+    for i in range(3):
+        out[B_POSITION + i] = ref[i] + q[k + i]
+        out[B_VELOCITY + i] = v[k + i]
+        out[B_ACCELERATION + i] = a[k + i]
+    out[B_OMEGA] = ox
+    out[B_OMEGA + 1] = oy
+    out[B_OMEGA + 2] = oz
 
 
 @njit
