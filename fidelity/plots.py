@@ -26,7 +26,10 @@ def comparison_plot(comp, path: Path, measured=None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(4, 2, figsize=(13, 11), constrained_layout=True)
+    # Margins set by hand: constrained_layout measured every label of 8 panels at each save
+    # (0.25 s of the default run's 0.8 s for this figure; issue 13).
+    fig, axes = plt.subplots(4, 2, figsize=(13, 11))
+    fig.subplots_adjust(left=0.06, right=0.985, bottom=0.05, top=0.95, hspace=0.28, wspace=0.16)
     axes = axes.ravel()
     for ax in axes[1: len(PANELS) + 1]:
         ax.sharex(axes[0])
