@@ -47,3 +47,20 @@ def test_a_run_with_retried_steps_keeps_time_increasing_and_the_same_answer(monk
     # The driver's and the tyres' states were not integrated twice: same car at the end.
     for channel in ("yaw_rate", "ay", "vx"):
         assert retried[channel][-1] == pytest.approx(normal[channel][-1], rel=0.01, abs=1e-3)
+
+
+def test_no_run_prints_exudyns_allocation_warning(monkeypatch, capfd, deck, derived):
+    """Exudyn warns of "memory allocations in every time step" past a count (runs of tens of
+    thousands of steps reach it); the runner's solves never print it. With the count lowered
+    to 10 a 2000-step run passes it: silenced here, printed when the runner does not silence it."""
+    from contextlib import nullcontext
+
+    import exudyn.solver
+
+    monkeypatch.setattr(exudyn.solver, "solverCheckMemoryAllocationsThreshold", 10)
+    run = StepSteer(end_s=10.0)
+    runner.simulate(deck, "roll_stiffness", run, derived=derived)
+    assert "memory allocations" not in "".join(capfd.readouterr())
+    monkeypatch.setattr(runner, "quiet_solver", nullcontext)
+    runner.simulate(deck, "roll_stiffness", run, derived=derived)
+    assert "memory allocations" in "".join(capfd.readouterr())
