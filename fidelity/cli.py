@@ -638,10 +638,52 @@ def _manoeuvres(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------- study
+
+def _add_study(sub) -> None:
+    p = sub.add_parser(
+        "study", prog=f"{PROG} study", help="a design-variation study: cases over the rungs",
+        description=_wrap("Run a study file: a base deck, manoeuvres, rungs and what varies "
+                          "(deck values by key path, ballast sets, payloads, roads, manoeuvre "
+                          "parameters; a full grid or a list of cases). Each case's result is "
+                          "written when it is done, so --resume after a kill runs only the "
+                          "rest. Writes one tidy table (table.csv, table.parquet: a row per "
+                          "case, rung and metric), the trend of each metric against the varied "
+                          "value (trend.md), the advisor over the study (advice.md) and "
+                          "summary plots. Exit status 1 when a case failed (the others are "
+                          "still written)."),
+        epilog=f"examples:\n  {PROG} study dynamic_index             the lecture's DI study "
+               f"(shipped)\n  {PROG} study cg_height --jobs 2\n  {PROG} study my_study.yaml "
+               f"--resume        after a kill: only what is missing\n  {PROG} study "
+               f"my_study.yaml --scheduler tcp://10.0.0.5:8786\n  {PROG} study dynamic_index "
+               "--dry-run   the cases, and stop",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("study", help="a study file (YAML) or a shipped study's name "
+                                 "(dynamic_index, cg_height)")
+    p.add_argument("--jobs", "-j", type=int, default=None, metavar="N",
+                   help="runs at a time, in local worker processes (default: the cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on an existing Dask cluster (dask.distributed scheduler address, "
+                        "e.g. tcp://host:8786) instead of local workers")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the cases already written for this study file and run the rest")
+    p.add_argument("--out", "-o", type=Path, default=None, metavar="DIR",
+                   help="output folder (default: results/studies/<study name>/)")
+    p.add_argument("--dry-run", action="store_true", help="list the cases and stop")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
+    p.set_defaults(func=_study)
+
+
+def _study(args) -> int:
+    from fidelity.study_run import command
+
+    return command(args)
+
+
 # --------------------------------------------------------------------------- main
 
 COMMANDS = {"run": _add_run, "advise": _add_advise, "manoeuvres": _add_manoeuvres,
-            "tyre": _add_tyre, "kc": _add_kc, "regress": _add_regress}
+            "tyre": _add_tyre, "kc": _add_kc, "regress": _add_regress, "study": _add_study}
 
 
 def parser() -> argparse.ArgumentParser:

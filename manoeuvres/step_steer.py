@@ -33,6 +33,10 @@ class StepSteer(Manoeuvre):
                           low_open=True)
     hold_s: float = param(4.5, "s", "time at full input", low=0.0, low_open=True)
     end_s: float = param(6.0, "s", "simulated time", low=0.0, low_open=True, high=600.0)
+    lateral_acceleration_g: float = param(
+        0.0, "g", "steady ay the step aims at, > 0 left: the hand wheel from the deck's "
+        "steady-state steer curve on a dry road, the same on every rung and road (0: "
+        "handwheel_deg is used)", low=-1.5, high=1.5, mirror=True)
 
     def check(self) -> None:
         if self.end_s <= self.start_s + self.ramp_s:
@@ -43,6 +47,36 @@ class StepSteer(Manoeuvre):
     def initial_speed(self) -> float:
         return self.speed_kmh / 3.6
 
+    def handwheel_rad(self, deck, derived) -> float:
+        """The hand-wheel step [rad]: `handwheel_deg`, or with `lateral_acceleration_g` the
+        angle that holds that ay in the steady state at this speed.
+
+        With a target ay the road-wheel angle is the Ackermann L ay / V^2 plus the steer the
+        tyres need beyond it (`Derived.steady_steer`, the tyres' own curves at their static
+        loads and road friction 1); the hand wheel is that times the deck's steering ratio,
+        so every rung gets the same input (a test driver sets one angle for the car).
+
+        Parameters
+        ----------
+        deck : fidelity.deck.Deck
+        derived : fidelity.derive.Derived
+
+        Raises
+        ------
+        ValueError
+            When the target lies beyond the curve's end (the first axle's saturation).
+        """
+        if self.lateral_acceleration_g == 0.0:
+            return math.radians(self.handwheel_deg)
+        ay = abs(self.lateral_acceleration_g) * G
+        ays, steer = derived.steady_steer
+        if ay > ays[-1]:
+            raise ValueError(f"step_steer: lateral_acceleration_g: expected at most "
+                             f"{ays[-1] / G:.2f} g (where the tyres of {deck.name} saturate "
+                             f"in a steady turn), got {self.lateral_acceleration_g:g}")
+        delta = deck.wheelbase * ay / self.initial_speed ** 2 + float(np.interp(ay, ays, steer))
+        return math.copysign(deck.steering_ratio * delta, self.lateral_acceleration_g)
+
     @property
     def end_time(self) -> float:
         return self.end_s
@@ -52,7 +86,7 @@ class StepSteer(Manoeuvre):
         radius = vehicle.deck.tyre.unloaded_radius
         speed = SpeedController(d.total_mass, radius)
         target = self.initial_speed
-        amplitude = math.radians(self.handwheel_deg)
+        amplitude = self.handwheel_rad(vehicle.deck, d)
 
         def drive(t, ch):
             vehicle.inputs.handwheel = ramp_step(t, self.start_s, self.ramp_s, self.hold_s, amplitude)
@@ -68,7 +102,8 @@ class StepSteer(Manoeuvre):
         deck : fidelity.deck.Deck, optional
             Needed for the understeer gradient (steering ratio, wheelbase).
         derived : fidelity.derive.Derived, optional
-            Unused here; every manoeuvre's metrics take the same arguments.
+            Needed with `lateral_acceleration_g` (the step's size comes from its steer
+            curve); unused otherwise.
 
         Returns
         -------
@@ -78,14 +113,17 @@ class StepSteer(Manoeuvre):
         t = result.time
         t_end_hold = self.start_s + self.ramp_s + self.hold_s
         window = (t_end_hold - 1.0, t_end_hold)
-        if np.count_nonzero((t >= window[0]) & (t <= window[1])) < 2 or self.handwheel_deg == 0:
+        targeted = self.lateral_acceleration_g != 0.0
+        if targeted and (deck is None or derived is None):
+            return {}       # the step's size needs the deck's steer curve
+        amp = self.handwheel_rad(deck, derived) if targeted else math.radians(self.handwheel_deg)
+        if np.count_nonzero((t >= window[0]) & (t <= window[1])) < 2 or amp == 0:
             return {}
         yaw = M.step_response(t, result["handwheel"], result["yaw_rate"], window,
                               rel_tol=STEADY_TOL)
         lateral = M.step_response(t, result["handwheel"], result["ay"], window,
                                   rel_tol=STEADY_TOL)
         r_ss, ay_ss = yaw.steady_response, lateral.steady_response
-        amp = math.radians(self.handwheel_deg)
         out = {
             "yaw_rate_ss_deg_s": math.degrees(r_ss),
             "yaw_rate_gain_per_s": r_ss / amp,
@@ -101,6 +139,8 @@ class StepSteer(Manoeuvre):
             "steady": 1.0 if yaw.steady and lateral.steady else 0.0,
             "yaw_rate_ss_variation_pct": 100.0 * yaw.steady_variation,
         }
+        if targeted:
+            out["handwheel_step_deg"] = math.degrees(amp)
         if abs(ay_ss) > 1e-3 and deck is not None:
             # Road-wheel angle from the hand wheel; K = (delta - L r / V) / ay (ISO 4138 sense).
             v = out["speed_ss_kmh"] / 3.6
