@@ -330,15 +330,6 @@ def _write_all(outputs: dict, jobs: int) -> int:
     return sum(run_in_workers(_write_one, list(outputs), outputs, jobs))
 
 
-def _import_for_output() -> None:
-    """What writing the results imports (matplotlib above all: a quarter of a second), done
-    while the runs are in their workers (issue 13)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot  # noqa: F401
-
-
 def _run(args) -> int:
     import os
 
@@ -406,7 +397,7 @@ def _run(args) -> int:
               f"; {len(manoeuvres) * len(chosen)} runs, {jobs} at a time", file=sys.stderr)
     on_done, close = _reporter(args.quiet, args.verbose)
     options = dict(road=surface, transient_tyres=args.transient_tyres, derived=derived,
-                   jobs=jobs, on_done=on_done, meanwhile=_import_for_output)
+                   jobs=jobs, on_done=on_done)
     try:
         comps = run_comparisons(deck, manoeuvres, chosen, step=step, **options)
         checks = {}

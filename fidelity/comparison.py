@@ -106,8 +106,7 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
 
 def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float = DEFAULT_STEP,
                     on_done: Callable | None = None, road=None, transient_tyres: bool = False,
-                    derived: Derived | None = None, jobs: int = 1,
-                    meanwhile: Callable | None = None) -> dict:
+                    derived: Derived | None = None, jobs: int = 1) -> dict:
     """Every manoeuvre on every rung, `jobs` runs at a time in worker processes.
 
     Parameters
@@ -121,9 +120,6 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
         Runs at a time: 1 runs them here, one after the other; more runs them in that many
         worker processes (forked where the platform allows: measured 1.8-1.9x on 2 cores,
         against 1.4-1.65x when spawned). The numbers do not depend on it.
-    meanwhile : callable, optional
-        Work for this process while the workers run (`fidelity.workers.run_in_workers`);
-        not called when the runs are made here.
 
     Returns
     -------
@@ -151,7 +147,7 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
     else:
         from fidelity.workers import run_in_workers
 
-        for done in run_in_workers(_simulate_task, tasks, common, jobs, meanwhile):
+        for done in run_in_workers(_simulate_task, tasks, common, jobs):
             finished(*done)
     return {m.name: _comparison(deck, derived, m, {r: results[m.name, r] for r in rungs},
                                 {r: metrics[m.name, r] for r in rungs})

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import multiprocessing
 import signal
-import threading
 from typing import Callable, Iterator
 
 from fidelity import interrupt
@@ -37,26 +36,16 @@ def context():
     return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
 
 
-def run_in_workers(func: Callable, tasks: list, common, jobs: int,
-                   meanwhile: Callable | None = None) -> Iterator:
+def run_in_workers(func: Callable, tasks: list, common, jobs: int) -> Iterator:
     """``func(task, common)`` for every task in `jobs` worker processes, results as they come.
 
-    `func` must be a module-level function (it is sent to the workers by name). `meanwhile`,
-    when given, runs in a thread of this process once the workers exist (so that no fork
-    copies a half-done import): what the parent will need next, such as importing matplotlib,
-    is then done while it would only wait.
+    `func` must be a module-level function (it is sent to the workers by name).
     """
     pool = context().Pool(min(jobs, len(tasks)), initializer=_start, initargs=(func, common))
-    helper = None
-    if meanwhile is not None:
-        helper = threading.Thread(target=meanwhile, name="meanwhile", daemon=True)
-        helper.start()
     try:
         for result in pool.imap_unordered(_call, tasks):
             yield result
         pool.close()
-        if helper is not None:
-            helper.join()
     except KeyboardInterrupt:
         pool.terminate()
         raise interrupt.Interrupted("the open runs were stopped") from None
