@@ -112,6 +112,14 @@ class Chassis:
         o = self._state.tolist()
         return BodyState(o[0:3], o[3:6], o[6:9], o[9:12], o[12:21])
 
+    def state_from_outputs(self, mbs) -> BodyState:
+        """`state` from Exudyn's output functions, one read per quantity: slower, and the
+        reference tests hold the compiled `state` to."""
+        b = self.body
+        return BodyState(*(mbs.GetObjectOutputBody(b, q, _ORIGIN).tolist() for q in (
+            _OUT.Position, _OUT.Velocity, _OUT.Acceleration, _OUT.AngularVelocity,
+            _OUT.RotationMatrix)))
+
     def kick(self, mbs, velocity) -> None:
         """Add `velocity` [m/s] to the body's translational velocity in the start state."""
         i = mbs.GetNodeODE2Index(mbs.GetObject(self.body)["nodeNumber"])

@@ -1,6 +1,7 @@
 """The layering DESIGN.md draws, held by reading the sources: the tyre package imports nothing
 of the vehicle, Exudyn indices stay inside the parts, and ``--help`` costs no numerics."""
 import ast
+import os
 import re
 import subprocess
 import sys
@@ -71,12 +72,16 @@ def test_help_imports_no_numerics():
 
 
 def test_a_run_imports_no_scipy(tmp_path):
-    # scipy is kept for the metrics that need it (spectra); nothing on a run's path does now.
+    # scipy is kept for the metrics that need it (spectra); nothing of ours on a run's path
+    # imports it. (Numba does, to check its version and for its BLAS: the project's own path
+    # is held here with the kernels interpreted, FIDELITY_NO_JIT.)
     code = ("import sys\n"
             "from fidelity.cli import main\n"
             "from models import rungs\n"
             f"code = main(['-q', '-f', rungs()[0], '-p', 'end_s=1', '--out', {str(tmp_path)!r}])\n"
             "print(code, 'scipy' in sys.modules)\n")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    env = dict(os.environ, FIDELITY_NO_JIT="1")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                          env=env)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "0 False"

@@ -4,14 +4,12 @@ interpreted for the compiled code."""
 import numpy as np
 import pytest
 
-import exudyn as exu
 from fidelity.deck import WHEELS, load_deck
 from fidelity.simulate import build, static_equilibrium
 from tyres import kernel
 from tyres.exudyn_element import TyreSet
 from tyres.jit import COMPILED
 
-_OUT = exu.OutputVariableType
 
 
 def _generic_state(rung, seed=3):
@@ -24,21 +22,21 @@ def _generic_state(rung, seed=3):
     v = np.array(data.GetODE2Coordinates_t())
     q += rng.normal(0.0, 2e-3, q.size)
     v += rng.normal(0.0, 0.2, v.size)
+    # Unit Euler parameters on the carriers, as the solver keeps them (the disturbance broke
+    # that); where they sit, the tyre set knows.
+    probe = TyreSet(mbs, [vehicle.tyres[name] for name in WHEELS])
+    for k, par in zip(probe.index[:, 0], probe.par):
+        e = par[kernel.P_REFERENCE + 3:kernel.P_REFERENCE + 7] + q[k + 3:k + 7]
+        q[k + 3:k + 7] = e / np.linalg.norm(e) - par[kernel.P_REFERENCE + 3:kernel.P_REFERENCE + 7]
     data.SetODE2Coordinates(q.tolist())
     data.SetODE2Coordinates_t(v.tolist())
-    # Unit Euler parameters, as the solver keeps them (the disturbance broke that).
-    for name in WHEELS:
-        node = mbs.GetObject(vehicle.wheels[name].carrier)["nodeNumber"]
-        k = mbs.GetNodeODE2Index(node)
-        ref = np.array(mbs.GetNode(node)["referenceCoordinates"][3:7])
-        e = ref + q[k + 3:k + 7]
-        q[k + 3:k + 7] = e / np.linalg.norm(e) - ref
-    data.SetODE2Coordinates(q.tolist())
     return SC, mbs, vehicle
 
 
 @pytest.mark.parametrize("rung", ["roll_stiffness", "linkage"])
 def test_carrier_kinematics_match_exudyns_outputs(rung):
+    """The kernel's kinematics from the coordinate vectors = the wheel's reads of Exudyn's
+    output functions, at the wheel centre and at a point off the carrier's reference point."""
     SC, mbs, vehicle = _generic_state(rung)
     tyres = [vehicle.tyres[name] for name in WHEELS]
     tyre_set = TyreSet(mbs, tyres)
@@ -46,20 +44,17 @@ def test_carrier_kinematics_match_exudyns_outputs(rung):
     q, v = np.array(data.GetODE2Coordinates()), np.array(data.GetODE2Coordinates_t())
     for i, tyre in enumerate(tyres):
         wheel = tyre.wheel
-        b = wheel.carrier
-        # The wheel's own point, and one off the body's reference point (a lever arm).
-        for lp in (wheel.local_position, [0.3, -0.2, 0.1]):
+        for lp in (list(wheel.local_position), [0.3, -0.2, 0.1]):
+            wheel.local_position = lp
+            centre, velocity, _, axis, omega = wheel.read(mbs)
             par = tyre_set.par[i].copy()
             par[kernel.P_LOCAL_POSITION:kernel.P_LOCAL_POSITION + 3] = lp
             kin = np.zeros(kernel.KIN_SIZE)
             kernel.carrier_kinematics(q, v, tyre_set.index[i, 0], par, tyre_set.index[i, 1], kin)
-            expect = {kernel.I_CENTRE: mbs.GetObjectOutputBody(b, _OUT.Position, lp),
-                      kernel.I_VELOCITY: mbs.GetObjectOutputBody(b, _OUT.Velocity, lp),
-                      kernel.I_OMEGA_CARRIER: mbs.GetObjectOutputBody(b, _OUT.AngularVelocity, lp),
-                      kernel.I_ROTATION: mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, lp)}
-            for start, value in expect.items():
+            for start, value in ((kernel.I_CENTRE, centre), (kernel.I_VELOCITY, velocity),
+                                 (kernel.I_OMEGA_CARRIER, omega), (kernel.I_ROTATION, wheel.rotation)):
                 np.testing.assert_allclose(kin[start:start + len(value)], value, rtol=0, atol=1e-12)
-            assert kin[kernel.I_SPIN_RATE] == float(mbs.GetNodeOutput(wheel.nSpin, _OUT.Coordinates_t))
+            assert kin[kernel.I_SPIN_RATE] == wheel.spin_rate_rel
 
 
 @pytest.mark.parametrize("rung", ["lumped_mass", "swing_arm"])
@@ -128,9 +123,6 @@ def test_body_state_matches_exudyns_outputs(rung):
     data = mbs.systemData
     a = np.random.default_rng(5).normal(0.0, 3.0, len(data.GetODE2Coordinates()))
     data.SetODE2Coordinates_tt(a.tolist())
-    b = vehicle.body.body
-    state = vehicle.body_state(mbs)
-    for value, output in zip(state, (_OUT.Position, _OUT.Velocity, _OUT.Acceleration,
-                                     _OUT.AngularVelocity, _OUT.RotationMatrix)):
-        np.testing.assert_allclose(value, mbs.GetObjectOutputBody(b, output, [0.0, 0.0, 0.0]),
-                                   rtol=0, atol=1e-12)
+    state, reference = vehicle.body.state(mbs), vehicle.body.state_from_outputs(mbs)
+    for value, expected in zip(state, reference):
+        np.testing.assert_allclose(value, expected, rtol=0, atol=1e-12)
