@@ -14,8 +14,9 @@ STYLES = ("-", "--", ":", "-.")
 MARKERS = ("o", "s", "^", "D", "v", "P")
 
 
-def summary_plot(study, cases, records, df, axis: str, path: Path) -> Path | None:
-    """The shown metrics of every manoeuvre, a panel each, against `axis` (PNG at `path`)."""
+def summary_figure(study, df, axis: str, path: Path) -> tuple | None:
+    """The summary figure's definition (for `draw`): the shown metrics of every manoeuvre, a
+    panel each, against `axis`, to `path`; None when there is nothing to show."""
     panels = []
     specs = {m.label: m for m in study.manoeuvres}
     for label in specs:
@@ -24,12 +25,12 @@ def summary_plot(study, cases, records, df, axis: str, path: Path) -> Path | Non
     if not panels:
         return None
     title = f"{study.name}: {study.description.splitlines()[0] if study.description else ''}"
-    return _grid(study, cases, records, df, axis, panels, path, title.rstrip(": "))
+    return (axis, panels, Path(path), title.rstrip(": "), True)
 
 
-def manoeuvre_plots(study, cases, records, df, axes: list, folder: Path) -> list[Path]:
-    """Per manoeuvre and varied value in `axes`, every comparable metric against it:
-    ``folder/<label>.png`` (with several axes ``folder/<label>__<axis>.png``)."""
+def manoeuvre_figures(study, df, axes: list, folder: Path) -> list[tuple]:
+    """Per manoeuvre and varied value in `axes`, every comparable metric against it (for
+    `draw`): ``folder/<label>.png`` (with several axes ``folder/<label>__<axis>.png``)."""
     from fidelity.comparison import _comparable
 
     out = []
@@ -38,10 +39,28 @@ def manoeuvre_plots(study, cases, records, df, axes: list, folder: Path) -> list
                          if isinstance(m, str) and m and _comparable(m))
         for axis in axes if metrics else ():
             name = spec.label if len(axes) == 1 else f"{spec.label}__{axis}"
-            out.append(_grid(study, cases, records, df, axis, [(spec.label, m) for m in metrics],
-                             Path(folder) / f"{name}.png", f"{study.name}: {spec.label}",
-                             labelled=False))
+            out.append((axis, [(spec.label, m) for m in metrics], Path(folder) / f"{name}.png",
+                        f"{study.name}: {spec.label}", False))
     return out
+
+
+def draw(figures: list, study, cases, records, df, jobs: int = 1) -> list[Path]:
+    """Draw `figures` (from `summary_figure`, `manoeuvre_figures`), `jobs` at a time in worker
+    processes (a figure takes about a second, most of it matplotlib's layout: on 2 cores the
+    DI study's seven took 6.3 s one after the other). Returns their paths, in order."""
+    common = (study, cases, records, df)
+    if jobs <= 1 or len(figures) <= 1:
+        return [_draw_task(f, common) for f in figures]
+    from fidelity.workers import run_in_workers
+
+    done = set(run_in_workers(_draw_task, list(figures), common, jobs))
+    return [f[2] for f in figures if f[2] in done]
+
+
+def _draw_task(figure, common) -> Path:
+    study, cases, records, df = common
+    axis, panels, path, title, labelled = figure
+    return _grid(study, cases, records, df, axis, panels, path, title, labelled=labelled)
 
 
 def _grid(study, cases, records, df, axis, panels, path: Path, title: str,

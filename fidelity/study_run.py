@@ -305,14 +305,15 @@ def run_study(study, cases: list, out: Path, jobs: int = 1, scheduler: str | Non
 
     todo = [c for c in cases if c.id not in records]
     failed = run_cases(todo, out, jobs, scheduler, on_run, keep) if todo else []
-    written, trend, advice = write_study_outputs(study, cases, records, out)
+    written, trend, advice = write_study_outputs(study, cases, records, out, jobs)
     return StudyOutcome(cases, records, failed, reused, time.perf_counter() - t0, written,
                         trend, advice)
 
 
-def write_study_outputs(study, cases: list, records: dict, out: Path) -> tuple:
+def write_study_outputs(study, cases: list, records: dict, out: Path, jobs: int = 1) -> tuple:
     """The tidy table (CSV, Parquet), trend and advice tables (CSV, Markdown), the summary
-    figure and a figure per manoeuvre, and the study file itself, from the case records.
+    figure and a figure per manoeuvre (`jobs` at a time), and the study file itself, from the
+    case records.
 
     Returns
     -------
@@ -322,7 +323,7 @@ def write_study_outputs(study, cases: list, records: dict, out: Path) -> tuple:
     import pandas as pd
 
     from fidelity.io import atomic, fresh_folder
-    from fidelity.study_plots import manoeuvre_plots, summary_plot
+    from fidelity.study_plots import draw, manoeuvre_figures, summary_figure
     from fidelity.study_tables import (advice_markdown, frame, plot_axes, study_advice,
                                        tidy_rows, trend_axis, trend_markdown, trend_rows)
 
@@ -355,13 +356,12 @@ def write_study_outputs(study, cases: list, records: dict, out: Path) -> tuple:
     text("study.yaml", study.source.read_text())
     axis = trend_axis(study)
     if axis is not None and not df.empty:
-        path = summary_plot(study, cases, records, df, axis, out / "summary.png")
-        if path is not None:
-            written.append(path)
         with fresh_folder(out / "plots") as tmp:
-            names = [p.name for p in manoeuvre_plots(study, cases, records, df,
-                                                     plot_axes(study), tmp)]
-        written += [out / "plots" / n for n in names]
+            summary = summary_figure(study, df, axis, out / "summary.png")
+            figures = ([summary] if summary else []) + manoeuvre_figures(study, df,
+                                                                         plot_axes(study), tmp)
+            paths = draw(figures, study, cases, records, df, jobs)
+        written += [out / "plots" / p.name if p.parent == tmp else p for p in paths]
     return written, trend, advice
 
 
