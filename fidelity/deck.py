@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from fidelity.io import resolve_shipped, shipped_names
 from tyres import FialaParameters, TyreFileError, load_tyre, yaml12
 
 DECK_VERSION = 1
@@ -306,20 +307,16 @@ class Deck:
 
 def shipped_decks() -> list[str]:
     """Names of the decks shipped with the package."""
-    folder = resources.files("fidelity") / "decks"
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+    return shipped_names("decks")
 
 
 def resolve_deck_path(name_or_path: str) -> Path:
     """A deck argument as a path: an existing file, else a shipped deck's name."""
-    path = Path(name_or_path)
-    if path.is_file():
-        return path
-    shipped = resources.files("fidelity") / "decks" / f"{name_or_path}.yaml"
-    if shipped.is_file():
-        return Path(str(shipped))
-    raise DeckError(f"{_name(name_or_path)}: no such deck file, and no shipped deck of that "
-                    f"name (shipped: {', '.join(shipped_decks())})")
+    path = resolve_shipped(name_or_path, "decks")
+    if path is None:
+        raise DeckError(f"{_name(name_or_path)}: no such deck file, and no shipped deck of that "
+                        f"name (shipped: {', '.join(shipped_decks())})")
+    return path
 
 
 def _name(text) -> str:

@@ -17,8 +17,9 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
+
+from fidelity.io import resolve_shipped, shipped_names
 
 STUDY_VERSION = 1
 CASE_FORMAT = 1          # bump when what a case file holds changes: old ones are not reused
@@ -107,18 +108,14 @@ class Study:
 
 def shipped_studies() -> list[str]:
     """Names of the studies shipped with the package."""
-    folder = resources.files("fidelity") / "studies"
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+    return shipped_names("studies")
 
 
 def resolve_study_path(name_or_path: str) -> Path:
     """A study argument as a path: an existing file, else a shipped study's name."""
-    path = Path(name_or_path)
-    if path.is_file():
+    path = resolve_shipped(name_or_path, "studies")
+    if path is not None:
         return path
-    shipped = resources.files("fidelity") / "studies" / f"{name_or_path}.yaml"
-    if shipped.is_file():
-        return Path(str(shipped))
     raise StudyError(f"{name_or_path}: no such study file, and no shipped study of that name "
                      f"(shipped: {', '.join(shipped_studies())})")
 

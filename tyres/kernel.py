@@ -26,6 +26,7 @@ import numpy as np
 from tyres.contact import LOW_SPEED
 from tyres.fiala import KERNEL_SIZE, cornering_stiffness_kernel, fiala_kernel
 from tyres.jit import njit
+from tyres.transient import relax
 
 # par: after the Fiala's own (tyres.fiala.K_*).
 _P = KERNEL_SIZE
@@ -83,20 +84,6 @@ def lateral_slope(par, fz, tan_alpha, fy):
         return 0.0
     h = 0.5 * (math.sqrt(12.0 * q - 3.0) - 1.0)
     return ca * h * h if h < 1.0 else ca
-
-
-@njit
-def relax(state, drive, speed, length, step):
-    """Exact step of dy/dt = (drive - speed y) / length with frozen coefficients: the new state
-    and its slope in `drive` [s/m] (`tyres.transient`)."""
-    x = speed * step / length
-    if x < 1e-9:
-        gain = step / length
-        decay = 1.0 - x
-    else:
-        decay = math.exp(-x)
-        gain = -math.expm1(-x) / speed
-    return state * decay + drive * gain, gain
 
 
 @njit

@@ -9,13 +9,17 @@ and differs by sec^2(alpha') in the rate, which is 1 to within 1 % below 6 deg.
 
 Over a step the coefficients are frozen and the equation is solved exactly, so the update is
 stable and accurate at any speed, including standstill (where the state integrates the slip
-velocity: the tyre acts as a spring).
+velocity: the tyre acts as a spring). `relax` is compiled: the step kernel (`tyres.kernel`)
+calls it.
 """
 from __future__ import annotations
 
 import math
 
+from tyres.jit import njit
 
+
+@njit
 def relax(state: float, drive: float, speed: float, length: float, step: float) -> tuple[float, float]:
     """Exact step of dy/dt = (drive - speed y) / length with frozen coefficients.
 
