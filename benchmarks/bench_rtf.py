@@ -55,9 +55,9 @@ def _recorded_run(deck, derived, rung, manoeuvre, step):
     steps, current = [], []
     original = Vehicle.step
 
-    def logging_step(self, mbs, h, t=None):
+    def logging_step(self, mbs, *args):
         current.clear()
-        original(self, _Recording(mbs, current), h, t)
+        original(self, _Recording(mbs, current), *args)
         steps.append(list(current))
 
     Vehicle.step = logging_step
@@ -65,6 +65,8 @@ def _recorded_run(deck, derived, rung, manoeuvre, step):
         result = simulate(deck, rung, manoeuvre, step=step, derived=derived)
     finally:
         Vehicle.step = original
+    if not result.ok:
+        raise RuntimeError(f"{rung}: the recorded run failed: {result.meta['message']}")
     return result, steps
 
 
@@ -85,7 +87,9 @@ def _replayed_run(deck, derived, rung, manoeuvre, step, steps) -> float:
 
     mbs.SetPreStepUserFunction(pre_step)
     with solver.quiet_solver():
-        mbs.SolveDynamic(solver.dynamic_settings(manoeuvre.end_time, step))
+        ok = mbs.SolveDynamic(solver.dynamic_settings(manoeuvre.end_time, step))
+    if not ok:
+        raise RuntimeError(f"{rung}: the replayed run failed (the record is incomplete)")
     return time.perf_counter() - wall0
 
 

@@ -37,9 +37,10 @@ def _euler(rot):
     return yaw, pitch, roll
 
 
-def body_channels(vehicle, mbs, t: float) -> dict:
-    """Body channels at the current state (what the driver sees)."""
-    p, v, a, w, rot = vehicle.body_state(mbs)
+def body_channels(vehicle, mbs, t: float, body=None) -> dict:
+    """Body channels at the current state (what the driver sees); `body`: the body's state
+    (`fidelity.vehicle.BodyState`) when the caller has read it."""
+    p, v, a, w, rot = body if body is not None else vehicle.body_state(mbs)
     yaw, pitch, roll = _euler(rot)
     c, s = math.cos(yaw), math.sin(yaw)
     vx = c * v[0] + s * v[1]

@@ -1,6 +1,7 @@
 """The one result type every simulation returns: time, named channels (SI), metadata."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -43,32 +44,54 @@ class Result:
 
 
 class Recorder:
-    """Preallocated channel arrays filled once per step by the runner."""
+    """Each step's channel values, kept as a row, made into arrays once at the end.
 
-    def __init__(self, n: int):
-        self.n = 0
-        self.data = {c: np.full(n, np.nan) for c in CHANNELS}
+    A row is the values of the dict the runner passes, in its order (the same every step);
+    a channel a row does not hold is NaN there. `data` holds the columns made so far.
+    """
+
+    def __init__(self, n: int = 0):
+        self._rows: list = []          # (keys, values) of each accepted step so far
+        self._times: list = []
         self.retried = 0       # steps the solver rejected and solved again, shorter
 
+    @property
+    def n(self) -> int:
+        """Samples recorded."""
+        return len(self._rows)
+
+    @property
+    def last_time(self) -> float:
+        """Time of the last sample [s] (0 before the first)."""
+        return self._times[-1] if self._times else 0.0
+
     def append(self, values: dict) -> None:
-        i = self.n
-        if i >= len(self.data["time"]):
-            for c in CHANNELS:
-                self.data[c] = np.concatenate([self.data[c], np.full(len(self.data[c]), np.nan)])
-        for key, value in values.items():
-            self.data[key][i] = value
-        self.n = i + 1
+        # Rows of plain values: a step costs a list, not 45 numpy stores (issue 13).
+        self._rows.append((tuple(values), list(values.values())))
+        self._times.append(values.get("time", math.nan))
 
     def rewind(self, t: float) -> None:
         """Forget the samples at times >= `t` [s]: the step that followed them was rejected
         and is solved again from `t` (the record holds accepted steps only)."""
-        time = self.data["time"]
-        if self.n and time[self.n - 1] >= t - 1e-12:
+        if self._times and self._times[-1] >= t - 1e-12:
             self.retried += 1
-        while self.n and time[self.n - 1] >= t - 1e-12:
-            self.n -= 1
+        while self._times and self._times[-1] >= t - 1e-12:
+            self._times.pop()
+            self._rows.pop()
 
     def channels(self) -> dict:
-        out = {c: v[: self.n].copy() for c, v in self.data.items()}
+        out = {c: np.full(self.n, np.nan) for c in CHANNELS}
+        # Runs of rows with the same keys become a block each (a run has one block).
+        start = 0
+        while start < self.n:
+            keys = self._rows[start][0]
+            stop = start
+            while stop < self.n and self._rows[stop][0] == keys:
+                stop += 1
+            block = np.array([values for _, values in self._rows[start:stop]], dtype=float)
+            for j, key in enumerate(keys):
+                if key in out:
+                    out[key][start:stop] = block[:, j]
+            start = stop
         out["yaw"] = np.unwrap(out["yaw"]) if self.n else out["yaw"]
         return out

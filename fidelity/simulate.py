@@ -101,7 +101,7 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     except SimulationFailed as exc:
         failure, solve_time = [str(exc)], 0.0
     wall = _time.perf_counter() - wall0
-    simulated = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
+    simulated = recorder.last_time
     meta.update(wall_time_s=wall, solve_time_s=solve_time, retried_steps=recorder.retried,
                 real_time_factor=simulated / wall if wall > 0 else 0.0)
     if failure:
@@ -127,14 +127,15 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
         if interrupt.requested():
             stopped.append(t)
             return False
-        channels = body_channels(vehicle, mbs, t)
+        body = vehicle.body_state(mbs)
+        channels = body_channels(vehicle, mbs, t, body)
         problem = _diverged(channels)
         verdict = _lost_control(channels) if not problem else ""
         if not problem and not verdict and judge is not None:
             verdict = judge(t, channels)
         if not problem:
             drive(t, channels)
-        vehicle.step(mbs, h, t)   # tyres evaluated at this state: their channels belong to t
+        vehicle.step(mbs, h, t, body)   # tyres at this state: their channels belong to t
         recorder.append(add_tyres_and_inputs(channels, vehicle))
         if problem:
             failure.append(f"t = {t:.3f} s: {problem}")
@@ -154,12 +155,12 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
         with quiet_solver(), interrupt.trapped():
             solved = mbs.SolveDynamic(dynamic_settings(manoeuvre.end_time, step))
     except Exception as exc:  # the solver raises on Newton failure or NaN
-        t_fail = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
+        t_fail = recorder.last_time
         failure.append(f"t = {t_fail:.3f} s: the solver diverged ({str(exc).splitlines()[0]})")
     solve_time = _time.perf_counter() - solve0
     if stopped:
         raise interrupt.Interrupted(f"{vehicle.rung}: interrupted at t = {stopped[0]:.3f} s")
-    reached = recorder.data["time"][recorder.n - 1] if recorder.n else 0.0
+    reached = recorder.last_time
     if not (failure or verdicts) and (solved is False or reached < manoeuvre.end_time - 1.5 * step):
         # Nothing here ended the run, yet it did not reach its end: never report that as sound.
         failure.append(f"t = {reached:.3f} s: the solver stopped before the end")
@@ -175,7 +176,9 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
 
 def _diverged(ch: dict) -> str:
     """Why the numbers cannot go on at these channels (a failed run), or '' when they can."""
-    if not all(math.isfinite(v) for v in (ch["x"], ch["y"], ch["vx"], ch["roll"])):
+    # One sum: a NaN or an infinity in any of them carries through (and a sum past 1e308 is
+    # divergence too); a generator over four cost a microsecond a step.
+    if not math.isfinite(ch["x"] + ch["y"] + ch["vx"] + ch["roll"]):
         return "the state is not finite (numerical divergence)"
     return ""
 

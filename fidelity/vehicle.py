@@ -169,14 +169,15 @@ class Vehicle:
 
     # ------------------------------------------------------------------ what the runner does
 
-    def step(self, mbs, step: float, t: float | None = None) -> None:
+    def step(self, mbs, step: float, t: float | None = None, body: BodyState | None = None) -> None:
         """Apply the current inputs and evaluate the tyres for one step of `step` seconds
         starting at time `t` [s] (given by the runner, so that a step the solver retries from
-        the same start is not integrated twice by the tyres' own states)."""
+        the same start is not integrated twice by the tyres' own states); `body`: the body's
+        state at `t` when the caller has read it (the air's loads need it)."""
         inputs = self.inputs
         self.steering.set(mbs, inputs.handwheel)
         for part in self.step_parts:
-            part.apply(mbs)
+            part.apply(mbs, body)
         wheels = self.wheels
         for name in WHEELS:
             wheels[name].begin_step()

@@ -103,13 +103,16 @@ class AeroLoads:
         return (c * drag - s * side, s * drag + c * side,
                 self._lift_front * speed2, self._lift_rear * speed2)
 
-    def apply(self, mbs) -> None:
-        """Set the loads for this step at the body's current state (a step part's method)."""
-        b = self._body
-        v = mbs.GetObjectOutputBody(b, _OUT.Velocity, _ORIGIN)
-        rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, _ORIGIN)
-        fx, fy, lf, lr = self.loads((float(v[0]), float(v[1])),
-                                    math.atan2(float(rot[3]), float(rot[0])))
+    def apply(self, mbs, body=None) -> None:
+        """Set the loads for this step at the body's current state (a step part's method);
+        `body`: that state (`fidelity.vehicle.BodyState`) when the caller has read it."""
+        if body is None:
+            b = self._body
+            v = mbs.GetObjectOutputBody(b, _OUT.Velocity, _ORIGIN).tolist()
+            rot = mbs.GetObjectOutputBody(b, _OUT.RotationMatrix, _ORIGIN).tolist()
+        else:
+            v, rot = body.velocity, body.rotation
+        fx, fy, lf, lr = self.loads(v, math.atan2(rot[3], rot[0]))
         self._set(mbs, (fx, fy, 0.0), (lf, lr))
 
     def clear(self, mbs) -> None:

@@ -352,7 +352,7 @@ class DamperTables:
         load = mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=0.0))
         self.items.append((marker, load, damper, tuple(float(r) for r in ratios), damper.slope()))
 
-    def apply(self, mbs):
+    def apply(self, mbs, body=None):
         out = exu.OutputVariableType.Coordinates_t
         for marker, load, damper, ratios, slope in self.items:
             rate = float(mbs.GetMarkerOutput(marker, out)[0])

@@ -50,17 +50,22 @@ def test_a_run_with_retried_steps_keeps_time_increasing_and_the_same_answer(monk
 
 
 def test_no_run_prints_exudyns_allocation_warning(monkeypatch, capfd, deck, derived):
-    """Exudyn warns of "memory allocations in every time step" past a count (runs of tens of
-    thousands of steps reach it); the runner's solves never print it. With the count lowered
-    to 10 a 2000-step run passes it: silenced here, printed when the runner does not silence it."""
+    """Exudyn warns of "memory allocations in every time step" when a solve allocates more
+    than once per solver evaluation, past a count (runs of tens of thousands of steps passed
+    it). The step function now allocates about one vector a step, fewer than the solver's
+    two to three evaluations: no warning even with the count lowered to 10 and the runner's
+    silencing off."""
     from contextlib import nullcontext
 
+    import exudyn
     import exudyn.solver
 
     monkeypatch.setattr(exudyn.solver, "solverCheckMemoryAllocationsThreshold", 10)
-    run = StepSteer(end_s=10.0)
-    runner.simulate(deck, "roll_stiffness", run, derived=derived)
-    assert "memory allocations" not in "".join(capfd.readouterr())
     monkeypatch.setattr(runner, "quiet_solver", nullcontext)
-    runner.simulate(deck, "roll_stiffness", run, derived=derived)
-    assert "memory allocations" in "".join(capfd.readouterr())
+    before = np.array(exudyn.special.InfoStat(False))
+    result = runner.simulate(deck, "roll_stiffness", StepSteer(end_s=10.0), derived=derived)
+    news = np.array(exudyn.special.InfoStat(False)) - before
+    steps = len(result.time) - 1
+    assert steps == 2000
+    assert max(news[0], news[2], news[4]) < 1.5 * steps       # arrays, vectors, matrices
+    assert "memory allocations" not in "".join(capfd.readouterr())

@@ -102,7 +102,7 @@ class Wheel:
     stay constant. `apply` hands them to Exudyn: the spin torque over the step is
     spin_torque - c_a (omega_end - omega - spin_drift), c_a the applied damping; force and
     torque turn with the carrier over the step. ``rotation`` is the carrier's rotation matrix
-    (9 floats, row by row) at the last `read` or tyre evaluation.
+    (9 floats, row by row) at the last `read`.
     """
 
     def __init__(self, mbs, carrier, local_position, local_axis, spin_inertia: float,
@@ -376,7 +376,6 @@ class FialaTyre:
         the wheel did not read them itself (`TyreSet`)."""
         wheel = self.wheel
         if kin is not None:
-            wheel.rotation = kin[kernel.I_ROTATION:kernel.I_ROTATION + 9]
             wheel.spin_rate_rel = kin[kernel.I_SPIN_RATE]
             wheel.spin_axis = tuple(out[kernel.O_SPIN_AXIS:kernel.O_SPIN_AXIS + 3])
         # The tyre is the step's first contributor: brakes and driveline add to what it sets.
