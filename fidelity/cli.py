@@ -387,6 +387,8 @@ def _run(args) -> int:
         return _fail(str(exc))
 
     if args.verbose and not args.quiet:
+        from tyres import jit
+
         d = derived.as_dict()
         print(f"{deck.name}: {d['total_mass_kg']:.0f} kg, a {d['a_m']:.3f} m, b {d['b_m']:.3f} m, "
               f"DI {d['dynamic_index']:.3f}, K with trail "
@@ -394,7 +396,8 @@ def _run(args) -> int:
               f"{d['front']['roll_stiffness_Nm_per_rad']:.0f} / "
               f"{d['rear']['roll_stiffness_Nm_per_rad']:.0f} N m/rad, roll centres "
               f"{d['front']['roll_centre_height_m']:.3f} / {d['rear']['roll_centre_height_m']:.3f} m"
-              f"; {len(manoeuvres) * len(chosen)} runs, {jobs} at a time", file=sys.stderr)
+              f"; {len(manoeuvres) * len(chosen)} runs, {jobs} at a time; tyres {jit.MODE}",
+              file=sys.stderr)
     on_done, close = _reporter(args.quiet, args.verbose)
     options = dict(road=surface, transient_tyres=args.transient_tyres, derived=derived,
                    jobs=jobs, on_done=on_done)

@@ -94,7 +94,7 @@ def versions() -> dict:
     from importlib.metadata import PackageNotFoundError, version
 
     out = {"python": platform.python_version()}
-    for package in ("fidelity-ladder", "exudyn", "numpy", "scipy"):
+    for package in ("fidelity-ladder", "exudyn", "numpy", "scipy", "numba"):
         try:
             out[package] = version(package)
         except PackageNotFoundError:

@@ -13,12 +13,15 @@ import os
 
 try:
     if os.environ.get("FIDELITY_NO_JIT", "") not in ("", "0"):
-        raise ImportError("FIDELITY_NO_JIT")
+        raise ImportError("FIDELITY_NO_JIT is set")
+    from numba import __version__ as _version
     from numba import njit as _njit
     COMPILED = True
-except ImportError:
+    MODE = f"compiled (numba {_version})"
+except ImportError as exc:     # numba missing, or refusing this numpy (it names the versions)
     _njit = None
     COMPILED = False
+    MODE = f"interpreted, several times slower ({str(exc).splitlines()[0] if str(exc) else 'no numba'})"
 
 
 def njit(func):
