@@ -2,8 +2,9 @@
 from functools import lru_cache
 
 import pytest
+import yaml
 
-from fidelity.deck import load_deck
+from fidelity.deck import load_deck, resolve_deck_path
 from fidelity.derive import derive
 from fidelity.simulate import simulate
 from manoeuvres.step_steer import StepSteer
@@ -17,6 +18,19 @@ def deck():
 @pytest.fixture(scope="session")
 def derived(deck):
     return derive(deck)
+
+
+@pytest.fixture
+def sedan_data():
+    """The shipped deck's YAML as data, to change and write back (`write_deck`)."""
+    return yaml.safe_load(resolve_deck_path("sedan").read_text())
+
+
+def write_deck(tmp_path, data):
+    """`data` as ``car.yaml`` in `tmp_path` (its tyre file named as the shipped one's)."""
+    path = tmp_path / "car.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
 
 
 @lru_cache(maxsize=None)

@@ -6,21 +6,12 @@ import math
 
 import numpy as np
 import pytest
-import yaml
 
-from fidelity.deck import AIR_DENSITY, DeckError, load_deck, resolve_deck_path
+from fidelity.deck import AIR_DENSITY, DeckError, load_deck
 from fidelity.simulate import build, static_equilibrium
 
+from conftest import write_deck
 
-@pytest.fixture
-def sedan_data():
-    return yaml.safe_load(resolve_deck_path("sedan").read_text())
-
-
-def write(tmp_path, data):
-    path = tmp_path / "car.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
 
 
 def test_the_sedan_has_a_saloons_aero(deck):
@@ -36,13 +27,13 @@ def test_the_sedan_has_a_saloons_aero(deck):
 def test_a_deck_without_the_section_has_no_air(tmp_path, sedan_data):
     data = copy.deepcopy(sedan_data)
     data.pop("aero")
-    assert load_deck(write(tmp_path, data)).aero is None
+    assert load_deck(write_deck(tmp_path, data)).aero is None
 
 
 def test_defaults_of_the_optional_keys(tmp_path, sedan_data):
     data = copy.deepcopy(sedan_data)
     data["aero"] = {"drag_area": 0.7}
-    a = load_deck(write(tmp_path, data)).aero
+    a = load_deck(write_deck(tmp_path, data)).aero
     assert (a.lift_area_front, a.lift_area_rear, a.side_force_area) == (0.0, 0.0, 0.0)
     assert a.centre_of_pressure_x == pytest.approx(-0.5 * data["wheelbase"])
     assert a.centre_of_pressure_z == 0.0 and a.air_density == AIR_DENSITY
@@ -62,7 +53,7 @@ def test_defaults_of_the_optional_keys(tmp_path, sedan_data):
 def test_bad_aero_values_name_file_and_key(tmp_path, sedan_data, mutate, needle):
     data = copy.deepcopy(sedan_data)
     mutate(data["aero"])
-    path = write(tmp_path, data)
+    path = write_deck(tmp_path, data)
     with pytest.raises(DeckError) as err:
         load_deck(path)
     assert str(path) in str(err.value) and needle in str(err.value)
@@ -72,7 +63,7 @@ def test_a_section_that_is_not_a_mapping(tmp_path, sedan_data):
     data = copy.deepcopy(sedan_data)
     data["aero"] = [0.6]
     with pytest.raises(DeckError, match="aero: expected a mapping"):
-        load_deck(write(tmp_path, data))
+        load_deck(write_deck(tmp_path, data))
 
 
 def test_the_loads_formulas(deck, derived):

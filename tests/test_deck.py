@@ -3,23 +3,13 @@ import copy
 import math
 
 import pytest
-import yaml
 
 from fidelity.deck import DeckError, load_deck, resolve_deck_path
 from fidelity.constants import G
 from fidelity.derive import derive
 
+from conftest import write_deck
 
-@pytest.fixture
-def sedan_data():
-    return yaml.safe_load(resolve_deck_path("sedan").read_text())
-
-
-def write(tmp_path, data):
-    path = tmp_path / "car.yaml"
-    path.write_text(yaml.safe_dump(data))
-    # The tyre file is relative to the deck: point at the shipped one by name.
-    return path
 
 
 def test_shipped_deck_loads(deck):
@@ -44,7 +34,7 @@ def test_shipped_deck_loads(deck):
 def test_bad_decks_name_file_key_and_expectation(tmp_path, sedan_data, mutate, needle):
     data = copy.deepcopy(sedan_data)
     mutate(data)
-    path = write(tmp_path, data)
+    path = write_deck(tmp_path, data)
     with pytest.raises(DeckError) as err:
         load_deck(path)
     assert str(path) in str(err.value)
