@@ -199,10 +199,7 @@ class Vehicle:
         from tyres.exudyn_element import TyreSet
 
         tyres = [self.tyres[name] for name in WHEELS]
-        try:
-            return TyreSet(mbs, tyres)
-        except TypeError:
-            return _EachTyre(tyres)
+        return TyreSet(mbs, tyres) if TyreSet.fits(mbs, tyres) else _EachTyre(tyres)
 
     def set_wind(self, mbs, velocity) -> None:
         """Set the wind: its velocity over the ground [m/s], ground frame (x, y, z; the air's

@@ -25,6 +25,11 @@ class Road(Protocol):
 
     def mu(self, x: float, y: float) -> float: ...
 
+    def friction_sides(self) -> tuple[float, float, float]:
+        """The friction as the compiled tyre step takes it: (left of, right of, the line
+        y [m]); `mu` must agree with it."""
+        ...
+
 
 @dataclass(frozen=True)
 class FlatRoad:
@@ -47,6 +52,9 @@ class FlatRoad:
     def mu(self, x: float, y: float) -> float:
         return self.mu_scale
 
+    def friction_sides(self) -> tuple[float, float, float]:
+        return self.mu_scale, self.mu_scale, 0.0
+
 
 @dataclass(frozen=True)
 class MuSplitRoad:
@@ -62,6 +70,9 @@ class MuSplitRoad:
 
     def mu(self, x: float, y: float) -> float:
         return self.mu_left if y >= self.y_split else self.mu_right
+
+    def friction_sides(self) -> tuple[float, float, float]:
+        return self.mu_left, self.mu_right, self.y_split
 
 
 class ContactState(NamedTuple):

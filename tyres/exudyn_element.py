@@ -58,7 +58,7 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadTorqueVec
                                   VObjectConnectorRigidBodySpringDamper)
 
 from tyres import kernel
-from tyres.contact import FlatRoad, MuSplitRoad, Road, contact_kinematics
+from tyres.contact import FlatRoad, Road, contact_kinematics
 from tyres.fiala import KERNEL_SIZE, FialaParameters
 
 _OUT = exu.OutputVariableType
@@ -316,7 +316,7 @@ class FialaTyre:
         par[kernel.P_IMPLICIT] = 1.0 if self.implicit else 0.0
         par[kernel.P_SPIN_INERTIA] = w.spin_inertia
         par[kernel.P_ROAD_Z] = self._road_z
-        left, right, y_split = _friction_sides(self.road)
+        left, right, y_split = self.road.friction_sides()
         par[kernel.P_MU_LEFT], par[kernel.P_MU_RIGHT], par[kernel.P_Y_SPLIT] = left, right, y_split
         par[kernel.P_RADIAL_OFFSET] = self._radial_offset
         par[kernel.P_LOCAL_POSITION:kernel.P_LOCAL_POSITION + 3] = w.local_position
@@ -370,14 +370,12 @@ class FialaTyre:
         kernel.evaluate(self.par, self.state, kin, float(step), self.out)
         self.take(mbs, self.out.tolist())
 
-    def take(self, mbs, out: list, kin=None):
+    def take(self, mbs, out: list):
         """Hand the kernel's `out` (a list) to the wheel and the channels, and re-set the
-        solver's slopes it asks for. `kin` (a list): the kinematics it was evaluated at, when
-        the wheel did not read them itself (`TyreSet`)."""
+        solver's slopes it asks for."""
         wheel = self.wheel
-        if kin is not None:
-            wheel.spin_rate_rel = kin[kernel.I_SPIN_RATE]
-            wheel.spin_axis = tuple(out[kernel.O_SPIN_AXIS:kernel.O_SPIN_AXIS + 3])
+        wheel.spin_rate_rel = out[kernel.O_SPIN_RATE]
+        wheel.spin_axis = tuple(out[kernel.O_SPIN_AXIS:kernel.O_SPIN_AXIS + 3])
         # The tyre is the step's first contributor: brakes and driveline add to what it sets.
         wheel.force = out[kernel.O_FORCE:kernel.O_FORCE + 3]
         wheel.torque = out[kernel.O_TORQUE:kernel.O_TORQUE + 3]
@@ -487,14 +485,6 @@ class FialaTyre:
         mbs.SetObjectParameter(self.oLateral, "damping", matrix)
 
 
-def _friction_sides(road) -> tuple[float, float, float]:
-    """The road's friction as the kernel takes it: left of, right of and the line y [m]."""
-    if isinstance(road, MuSplitRoad):
-        return road.mu_left, road.mu_right, road.y_split
-    if isinstance(road, FlatRoad):
-        return road.mu_scale, road.mu_scale, 0.0
-    raise TypeError(f"{type(road).__name__}: the tyre takes a FlatRoad or a MuSplitRoad")
-
 
 class TyreSet:
     """A car's tyres evaluated together: the system's coordinates read in two calls and every
@@ -509,16 +499,21 @@ class TyreSet:
         The tyres, each on a wheel whose carrier is a rigid body with an Euler-parameter node.
     """
 
+    @staticmethod
+    def fits(mbs, tyres) -> bool:
+        """Whether every tyre's carrier has the Euler-parameter node the set reads."""
+        return all(mbs.GetNode(mbs.GetObject(t.wheel.carrier)["nodeNumber"])["nodeType"]
+                   == "RigidBodyEP" for t in tyres)
+
     def __init__(self, mbs, tyres):
         self.tyres = list(tyres)
+        if not self.fits(mbs, self.tyres):
+            raise ValueError("a tyre set needs carriers with Euler-parameter nodes (`fits`)")
         self.par, self.state, self.kin, self.out = kernel.new_arrays(len(self.tyres))
         self.index = np.zeros((len(self.tyres), 2), dtype=np.int64)
         for i, tyre in enumerate(self.tyres):
             node = mbs.GetObject(tyre.wheel.carrier)["nodeNumber"]
             data = mbs.GetNode(node)
-            if data["nodeType"] != "RigidBodyEP":
-                raise TypeError(f"wheel {tyre.wheel.name}: its carrier's node is a "
-                                f"{data['nodeType']}, the set reads Euler parameters")
             tyre.adopt(self.par[i], self.state[i], self.kin[i], self.out[i])
             self.par[i, kernel.P_REFERENCE:kernel.P_REFERENCE + 7] = data["referenceCoordinates"]
             self.index[i] = (mbs.GetNodeODE2Index(node), mbs.GetNodeODE2Index(tyre.wheel.nSpin))
@@ -538,5 +533,5 @@ class TyreSet:
         data = self._data
         kernel.evaluate_all(data.GetODE2Coordinates(), data.GetODE2Coordinates_t(), self.index,
                             self.par, state, self.kin, float(step), self.out)
-        for tyre, out, kin in zip(self.tyres, self.out.tolist(), self.kin.tolist()):
-            tyre.take(mbs, out, kin)
+        for tyre, out in zip(self.tyres, self.out.tolist()):
+            tyre.take(mbs, out)

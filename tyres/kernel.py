@@ -55,7 +55,8 @@ O_FORCE, O_TORQUE = 0, 3         # on the carrier, in its frame [N], [N m]
 O_SPIN_TORQUE, O_SPIN_DAMPING, O_SPIN_DRIFT, O_FX, O_FY, O_FZ, O_MZ, O_KAPPA, O_ALPHA, \
     O_INCLINATION, O_LOADED_RADIUS, O_SET_RADIAL, O_SET_LATERAL = range(6, 19)
 O_SPIN_AXIS = 19                 # 3: global
-OUT_SIZE = 22
+O_SPIN_RATE = 22                 # relative to the carrier, as read [rad/s]
+OUT_SIZE = 23
 
 # idx (evaluate_all): where each carrier and spin node sits in the ODE2 vectors
 X_CARRIER, X_SPIN = 0, 1
@@ -119,6 +120,7 @@ def evaluate(par, state, kin, step, out):
     out[O_SPIN_AXIS] = sx
     out[O_SPIN_AXIS + 1] = sy
     out[O_SPIN_AXIS + 2] = sz
+    out[O_SPIN_RATE] = rate
     for i in range(O_SPIN_AXIS):
         out[i] = 0.0
     # The wheel's angular velocity, spin included, about its spin axis.
