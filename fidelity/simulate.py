@@ -81,6 +81,9 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
         ended a sound run early ("rollover", "the car has spun", "stopped"), '' when it ran
         to its end.
     """
+    from tyres.kernel import warm_up
+
+    warm_up()         # a first run's compiling is not the run's cost
     wall0 = _time.perf_counter()
     meta = {"rung": rung, "deck": deck.name, "manoeuvre": manoeuvre.name,
             "params": dict(manoeuvre.params), "step_s": step, "status": "ok", "message": "",

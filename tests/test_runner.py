@@ -69,3 +69,15 @@ def test_no_run_prints_exudyns_allocation_warning(monkeypatch, capfd, deck, deri
     assert steps == 2000
     assert max(news[0], news[2], news[4]) < 1.5 * steps       # arrays, vectors, matrices
     assert "memory allocations" not in "".join(capfd.readouterr())
+
+
+def test_compiling_the_kernels_is_not_a_runs_cost(monkeypatch, deck, derived):
+    """A first run after installing compiles the tyre kernels (about 2 s): done before the
+    run's clock starts, or the advisor's cost figures would carry it (a 20x 'speed-up')."""
+    import time
+
+    import tyres.kernel
+
+    monkeypatch.setattr(tyres.kernel, "warm_up", lambda: time.sleep(0.5))
+    result = runner.simulate(deck, "roll_stiffness", StepSteer(end_s=1.0), derived=derived)
+    assert result.ok and result.meta["wall_time_s"] < 0.4

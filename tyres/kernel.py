@@ -369,3 +369,24 @@ def new_arrays(n: int):
     """Zeroed ``par, state, kin, out`` arrays for `n` tyres."""
     return (np.zeros((n, PAR_SIZE)), np.zeros((n, STATE_SIZE)), np.zeros((n, KIN_SIZE)),
             np.zeros((n, OUT_SIZE)))
+
+
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile the step's kernels now (or load them from numba's cache), once per process.
+
+    The runner calls it before it starts timing a run: a first run after installing compiles
+    for about 2 s, which a run's wall time must not carry (the advisor's cost figures come
+    from it). Free once done, and without numba.
+    """
+    global _WARM
+    if _WARM:
+        return
+    par, state, kin, out = new_arrays(1)
+    q = np.zeros(8)
+    evaluate_all(q, q, np.zeros((1, 2), dtype=np.int64), par, state, kin, 0.005, out)
+    evaluate(par[0], state[0], kin[0], 0.005, out[0])
+    body_state(q, q, q, 0, np.zeros(7), np.zeros(BODY_SIZE))
+    _WARM = True
