@@ -411,3 +411,31 @@ def test_a_step_steer_for_a_target_ay_follows_the_steady_steer_curve(deck, deriv
     metrics = m.metrics(simulate(deck, "roll_stiffness", m, derived=derived), deck, derived)
     assert metrics["ay_ss_g"] == pytest.approx(0.3, abs=0.01)
     assert metrics["handwheel_step_deg"] == pytest.approx(math.degrees(m.handwheel_rad(deck, derived)))
+
+
+@pytest.mark.parametrize("zeta", [0.3, 0.5, 0.7])
+def test_yaw_damping_ratio_recovers_a_second_order_systems(zeta, deck):
+    """The study's yaw damping from a step steer's metrics, on a yaw rate that is exactly a
+    second-order system's step response (lsim of wn^2 / (s^2 + 2 zeta wn s + wn^2), 1.2 Hz):
+    the metric gives back its zeta. A near step (10 ms ramp) keeps the ramp's own effect on
+    the overshoot under 0.1 %."""
+    from scipy import signal as sps
+
+    from fidelity.results import Result
+    from fidelity.study_tables import extra_metrics
+    from manoeuvres.inputs import ramp_step
+
+    m = make("step_steer", {"ramp_s": 0.01})
+    t = np.arange(0.0, m.end_time + 1e-9, 0.001)
+    amp = math.radians(m.handwheel_deg)
+    hw = np.array([ramp_step(ti, m.start_s, m.ramp_s, m.hold_s, amp) for ti in t])
+    wn = 2 * math.pi * 1.2
+    _, r, _ = sps.lsim(sps.TransferFunction([wn ** 2], [1.0, 2 * zeta * wn, wn ** 2]),
+                       0.2 * hw, t)
+    zero = np.zeros_like(t)
+    run = Result({"time": t, "handwheel": hw, "yaw_rate": r, "ay": r * m.initial_speed,
+                  "roll": zero, "sideslip": zero, "vx": zero + m.initial_speed,
+                  "steer_fl": hw / 16, "steer_fr": hw / 16},
+                 {"status": "ok", "verdict": "", "steering_ratio": 16.0})
+    got = extra_metrics(m.metrics(run, deck))["yaw_damping_ratio"]
+    assert got == pytest.approx(zeta, rel=5e-3)
