@@ -300,8 +300,7 @@ class FialaTyre:
         # The arithmetic's arrays (tyres.kernel); a car's `TyreSet` makes them rows of its own.
         self.par, self.state, self.kin, self.out = (a[0] for a in kernel.new_arrays(1))
         self._fill_parameters()
-        self._step_start = None        # start time [s] of the step last evaluated, and
-        self._at_step_start = None     # the states as they were then (for a retried step)
+        self._step_start = StepStart()
 
     def _fill_parameters(self):
         p, w, par = self.params, self.wheel, self.par
@@ -341,17 +340,8 @@ class FialaTyre:
         return float(self.state[kernel.S_ALPHA])
 
     def begin(self, t: float | None):
-        """Note the start `t` [s] of the step about to be evaluated: when the solver rejects a
-        step and solves it again shorter from the same start, the tyre's own states (relaxed
-        slips, the last rolling rate) go back to what they were at that start instead of being
-        integrated twice."""
-        if t is None:
-            return
-        if t == self._step_start:
-            self.state[:kernel.RETRIED] = self._at_step_start
-        else:
-            self._step_start = t
-            self._at_step_start = self.state[:kernel.RETRIED].copy()
+        """Note the start `t` [s] of the step about to be evaluated (see `StepStart`)."""
+        self._step_start.begin(t, self.state)
 
     def update(self, mbs, step: float, t: float | None = None):
         """Evaluate the tyre at the start of a step of `step` seconds and add its wrench to the wheel.
@@ -486,6 +476,28 @@ class FialaTyre:
 
 
 
+class StepStart:
+    """The tyres' own states (relaxed slips, the last rolling rate: the kernel's first
+    ``RETRIED`` state entries) at the start of the step last evaluated. When the solver rejects
+    a step and solves it again shorter from the same start, they go back to what they were
+    then instead of being integrated twice."""
+
+    def __init__(self):
+        self.time = None       # start [s] of the step last evaluated
+        self.saved = None
+
+    def begin(self, t: float | None, state) -> None:
+        """Before evaluating a step from `t` [s]: restore `state` (one tyre's row or a set's
+        rows) if it is that step again, else keep a copy."""
+        if t is None:
+            return
+        if t == self.time:
+            state[..., :kernel.RETRIED] = self.saved
+        else:
+            self.time = t
+            self.saved = state[..., :kernel.RETRIED].copy()
+
+
 class TyreSet:
     """A car's tyres evaluated together: the system's coordinates read in two calls and every
     tyre's arithmetic in one compiled call (`tyres.kernel.evaluate_all`), the same numbers as
@@ -518,18 +530,12 @@ class TyreSet:
             self.par[i, kernel.P_REFERENCE:kernel.P_REFERENCE + 7] = data["referenceCoordinates"]
             self.index[i] = (mbs.GetNodeODE2Index(node), mbs.GetNodeODE2Index(tyre.wheel.nSpin))
         self._data = mbs.systemData
-        self._step_start = None
-        self._at_step_start = None
+        self._step_start = StepStart()
 
     def update(self, mbs, step: float, t: float | None = None):
         """Every tyre's `FialaTyre.update` for a step of `step` [s] starting at `t` [s]."""
         state = self.state
-        if t is not None:
-            if t == self._step_start:       # a retried step: the tyres' states as at its start
-                state[:, :kernel.RETRIED] = self._at_step_start
-            else:
-                self._step_start = t
-                self._at_step_start = state[:, :kernel.RETRIED].copy()
+        self._step_start.begin(t, state)
         data = self._data
         kernel.evaluate_all(data.GetODE2Coordinates(), data.GetODE2Coordinates_t(), self.index,
                             self.par, state, self.kin, float(step), self.out)
