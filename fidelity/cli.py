@@ -309,15 +309,20 @@ class _WriteFailed(Exception):
         self.folder, self.reason = folder, reason
 
 
-def _write_one(name, outputs):
-    """Write one manoeuvre's folder (in a worker or here); the names written."""
+def _write_folder(kw: dict) -> int:
+    """Write one manoeuvre's folder from `write_outputs`'s arguments (in a worker or here);
+    how many files it holds."""
     from fidelity.comparison import write_outputs
 
-    kw = outputs[name]
     try:
         return len(write_outputs(**kw))
     except OSError as exc:
         raise _WriteFailed(kw["out_dir"], exc.strerror or str(exc)) from None
+
+
+def _write_one(name, outputs):
+    """`_write_folder` of ``outputs[name]`` (the workers share `outputs` with this process)."""
+    return _write_folder(outputs[name])
 
 
 def _write_all(outputs: dict, jobs: int) -> int:
@@ -401,26 +406,18 @@ def _run(args) -> int:
     on_done, close = _reporter(args.quiet, args.verbose)
     options = dict(road=surface, transient_tyres=args.transient_tyres, derived=derived,
                    jobs=jobs, on_done=on_done)
-    try:
-        comps = run_comparisons(deck, manoeuvres, chosen, step=step, **options)
-        checks = {}
-        if args.step_check:
-            from fidelity.step_check import step_check
+    advice, written, measured_errors = {}, [], None
 
-            fine = run_comparisons(deck, manoeuvres, chosen, step=0.5 * step, **options)
-            checks = {name: step_check(comps[name], fine[name], step) for name in comps}
-    finally:
-        close()
-    advice = {name: advise(comp, args.tolerance, per_metric) for name, comp in comps.items()}
-    jobs_out = {}
-    measured_errors = None
-    for name, comp in comps.items():
+    def outputs_of(name, comp, check=None, finish=None) -> dict:
+        """`write_outputs`'s arguments for one manoeuvre's folder (its advice made here)."""
+        nonlocal measured_errors
+        advice[name] = advise(comp, args.tolerance, per_metric)
         extra = {"advice.json": {"tolerance_pct": args.tolerance, "per_metric_pct": per_metric,
                                  "rows": advice[name].rows(),
                                  "agreement_pct": advice[name].agreement_pct,
                                  "sentences": advice[name].sentences()}}
-        if name in checks:
-            extra["step_check.json"] = checks[name]
+        if check is not None:
+            extra["step_check.json"] = check
         if measured is not None:
             from fidelity.measured import measured_error
 
@@ -429,18 +426,43 @@ def _run(args) -> int:
                 "rungs": {r: measured_error(res, measured) for r, res in comp.results.items()
                           if res.channels and len(res.time) > 1}}
             measured_errors = {name: extra["measured.json"]}
-        finish = None
-        if len(comps) == 1:       # the report goes with the run, inside its folder
-            def finish(tmp, name=name):
-                return write_report(comps, advice, tmp, {name: tmp}, measured_errors)
-        jobs_out[name] = dict(comp=comp, out_dir=folders[name], extra=extra,
-                              mdf4="mdf4" in args.export, measured=measured, finish=finish,
-                              figure_formats=figure_formats, animate=args.animate)
+        return dict(comp=comp, out_dir=folders[name], extra=extra, mdf4="mdf4" in args.export,
+                    measured=measured, finish=finish, figure_formats=figure_formats,
+                    animate=args.animate)
+
+    # Several manoeuvres: each folder is written by a worker as soon as its runs are in, while
+    # the others run (--all on 2 cores: the writing, 6 s after the runs, went into their time).
+    overlapped = len(manoeuvres) > 1 and not args.step_check
+
+    def then(comp):
+        return _write_folder, outputs_of(comp.manoeuvre.name, comp), written.append
+
     try:
-        written = _write_all(jobs_out, jobs)
+        try:
+            comps = run_comparisons(deck, manoeuvres, chosen, step=step,
+                                    then=then if overlapped else None, **options)
+            checks = {}
+            if args.step_check:
+                from fidelity.step_check import step_check
+
+                fine = run_comparisons(deck, manoeuvres, chosen, step=0.5 * step, **options)
+                checks = {name: step_check(comps[name], fine[name], step) for name in comps}
+        finally:
+            close()
+        if not overlapped:
+            jobs_out = {}
+            for name, comp in comps.items():
+                finish = None
+                if len(comps) == 1:       # the report goes with the run, inside its folder
+                    def finish(tmp, name=name):
+                        return write_report(comps, advice, tmp, {name: tmp}, measured_errors)
+                jobs_out[name] = outputs_of(name, comp, checks.get(name), finish)
+            written.append(_write_all(jobs_out, jobs))
     except _WriteFailed as exc:   # a full disk, a folder taken away: the earlier run stays
         return _fail(f"--out {exc.folder}: the results could not be written ({exc.reason}); "
                      "the folder holds what it held before")
+    written = sum(written)
+    advice = {name: advice[name] for name in comps}     # the manoeuvres' order, not the writes'
     where = next(iter(folders.values())) if len(folders) == 1 else next(iter(folders.values())).parent
     if len(comps) > 1:            # one report beside the manoeuvres' folders
         from fidelity.plots import also_saved_as

@@ -106,7 +106,8 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
 
 def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float = DEFAULT_STEP,
                     on_done: Callable | None = None, road=None, transient_tyres: bool = False,
-                    derived: Derived | None = None, jobs: int = 1) -> dict:
+                    derived: Derived | None = None, jobs: int = 1,
+                    then: Callable | None = None) -> dict:
     """Every manoeuvre on every rung, `jobs` runs at a time in worker processes.
 
     Parameters
@@ -120,6 +121,12 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
         Runs at a time: 1 runs them here, one after the other; more runs them in that many
         worker processes (forked where the platform allows: measured 1.8-1.9x on 2 cores,
         against 1.4-1.65x when spawned). The numbers do not depend on it.
+    then : callable, optional
+        ``then(comparison)``, called here as soon as a manoeuvre's runs are all in, returns
+        None or ``(follow_up, arg, done)``: ``follow_up(arg)`` (a module-level function: its
+        folder written) runs in the next free worker ahead of the runs still waiting, and
+        ``done(value)`` is called here with what it returned, before this returns. With
+        ``jobs=1`` it runs here at once.
 
     Returns
     -------
@@ -134,24 +141,35 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
     tasks = sorted(((m, rung) for m in manoeuvres for rung in rungs),
                    key=lambda t: (-t[0].end_time, -rank[t[1]]))
     common = (deck, step, road, transient_tyres, derived)
-    results, metrics = {}, {}
+    results, metrics, comps = {}, {}, {}
+    by_name = {m.name: m for m in manoeuvres}
+    left = {m.name: len(rungs) for m in manoeuvres}
 
-    def finished(key, result, values):
+    def finished(done):
+        key, result, values = done
         results[key], metrics[key] = result, values
         if on_done:
             on_done(len(results), len(tasks), key[0], key[1], result)
+        left[key[0]] -= 1
+        if left[key[0]]:
+            return None
+        m = by_name[key[0]]
+        comps[m.name] = _comparison(deck, derived, m, {r: results[m.name, r] for r in rungs},
+                                    {r: metrics[m.name, r] for r in rungs})
+        return then(comps[m.name]) if then is not None else None
 
     if jobs <= 1 or len(tasks) <= 1:
         for task in tasks:
-            finished(*_simulate_task(task, common))
+            more = finished(_simulate_task(task, common))
+            if more is not None:
+                follow_up, arg, done = more
+                done(follow_up(arg))
     else:
         from fidelity.workers import run_in_workers
 
-        for done in run_in_workers(_simulate_task, tasks, common, jobs):
-            finished(*done)
-    return {m.name: _comparison(deck, derived, m, {r: results[m.name, r] for r in rungs},
-                                {r: metrics[m.name, r] for r in rungs})
-            for m in manoeuvres}
+        for _ in run_in_workers(_simulate_task, tasks, common, jobs, then=finished):
+            pass
+    return {m.name: comps[m.name] for m in manoeuvres}
 
 
 def _simulate_task(task, common):

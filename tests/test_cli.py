@@ -366,3 +366,32 @@ def test_verbose_says_the_deck_and_each_runs_cost(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert lines[0].startswith("sedan: 1500 kg") and "DI 0.920" in lines[0]
     assert "step_steer on roll_stiffness: done" in lines[1] and "12 DOF" in lines[1]
+
+
+def test_a_full_disk_while_the_workers_write_is_one_line_and_no_half_folder(tmp_path,
+                                                                           monkeypatch, capsys):
+    """Several manoeuvres: the workers write each folder as soon as its runs are in. A write
+    that fails there stops the work with the same one line, and leaves no folder half
+    written, nor a temporary one."""
+    import errno
+
+    import fidelity.io
+
+    monkeypatch.chdir(tmp_path)
+    real = fidelity.io.write_json
+
+    def full(path, data):
+        if path.name == "derived.json" and "step_steer" in str(path):
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(path, data)
+
+    monkeypatch.setattr("fidelity.comparison.write_json", full)     # the forked workers' too
+    capsys.readouterr()
+    args = ["-m", "step_steer,lift_off_turn_in", "-f", "roll_stiffness", *SHORT]
+    assert main([*args, "--jobs", "2", "--out", "o"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "No space left on device" in err[0] and "step_steer" in err[0]
+    assert not (tmp_path / "o" / "step_steer").exists()
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) in ([], ["lift_off_turn_in"])
+    if (tmp_path / "o" / "lift_off_turn_in").exists():       # written whole, if at all
+        assert (tmp_path / "o" / "lift_off_turn_in" / "comparison.png").exists()
