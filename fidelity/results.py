@@ -51,7 +51,8 @@ class Recorder:
     """
 
     def __init__(self, n: int = 0):
-        self._rows: list = []          # (keys, values) of each accepted step so far
+        self._keys: list = []          # each accepted step's channel names, and
+        self._rows: list = []          # its values
         self._times: list = []
         self.retried = 0       # steps the solver rejected and solved again, shorter
 
@@ -66,8 +67,12 @@ class Recorder:
         return self._times[-1] if self._times else 0.0
 
     def append(self, values: dict) -> None:
-        # Rows of plain values: a step costs a list, not 45 numpy stores (issue 13).
-        self._rows.append((tuple(values), list(values.values())))
+        # Rows of plain values: a step costs a tuple, not 45 numpy stores (issue 13). Flat
+        # tuples of floats and of names, which the garbage collector stops tracking: a list
+        # per row kept 20 000 containers alive that every full collection walked (a
+        # coast-down on roll_stiffness took 2.85 s instead of 2.0 s with earlier runs alive).
+        self._keys.append(tuple(values))
+        self._rows.append(tuple(values.values()))
         self._times.append(values.get("time", math.nan))
 
     def rewind(self, t: float) -> None:
@@ -78,17 +83,18 @@ class Recorder:
         while self._times and self._times[-1] >= t - 1e-12:
             self._times.pop()
             self._rows.pop()
+            self._keys.pop()
 
     def channels(self) -> dict:
         out = {c: np.full(self.n, np.nan) for c in CHANNELS}
         # Runs of rows with the same keys become a block each (a run has one block).
         start = 0
         while start < self.n:
-            keys = self._rows[start][0]
+            keys = self._keys[start]
             stop = start
-            while stop < self.n and self._rows[stop][0] == keys:
+            while stop < self.n and self._keys[stop] == keys:
                 stop += 1
-            block = np.array([values for _, values in self._rows[start:stop]], dtype=float)
+            block = np.array(self._rows[start:stop], dtype=float)
             for j, key in enumerate(keys):
                 if key in out:
                     out[key][start:stop] = block[:, j]

@@ -81,3 +81,16 @@ def test_compiling_the_kernels_is_not_a_runs_cost(monkeypatch, deck, derived):
     monkeypatch.setattr(tyres.kernel, "warm_up", lambda: time.sleep(0.5))
     result = runner.simulate(deck, "roll_stiffness", StepSteer(end_s=1.0), derived=derived)
     assert result.ok and result.meta["wall_time_s"] < 0.4
+
+
+def test_the_recorded_rows_are_not_walked_by_the_garbage_collector():
+    """A row is tuples of names and floats, which the collector stops tracking: lists kept
+    20 000 containers per long run alive for every full collection to walk (issue 13)."""
+    import gc
+
+    rec = Recorder()
+    for i in range(3):
+        rec.append({"time": 0.005 * i, "x": float(i)})
+    gc.collect()
+    assert not any(gc.is_tracked(row) for row in rec._rows)
+    assert list(rec.channels()["x"]) == [0.0, 1.0, 2.0]
