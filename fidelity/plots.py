@@ -17,6 +17,31 @@ PANELS = (
     ("vx", "speed [km/h]", 3.6),
 )
 WHEEL_PANEL = ("fz", "tyre loads Fz [kN]", 1e-3)
+# Smallest span a panel shows, in its display units: a straight run's yaw rate is round-off
+# (1e-9 deg/s), which autoscaling would spread over the whole panel as if it were motion.
+MIN_SPAN = {"handwheel": 0.1, "yaw_rate": 0.1, "ay": 0.002, "roll": 0.01, "sideslip": 0.01,
+            "vx": 0.5, "fz": 0.05}
+# Samples per drawn line: a panel is about 600 px wide, a coast-down 22 000 samples long.
+MAX_POINTS = 3000
+
+
+def thinned(t, y, max_points: int = MAX_POINTS):
+    """A long time history cut to about `max_points` samples that draw the same: each run of
+    samples gives its lowest and highest, in time order (a peak one sample wide stays). The
+    first and last samples always stay; short histories come back as they are."""
+    import numpy as np
+
+    t, y = np.asarray(t), np.asarray(y)
+    n = len(t)
+    if n <= max_points:
+        return t, y
+    k = -(-2 * n // max_points)          # samples per run
+    m = n // k * k
+    starts = np.arange(0, m, k)
+    runs = y[:m].reshape(-1, k)
+    keep = np.unique(np.concatenate([starts + runs.argmin(axis=1), starts + runs.argmax(axis=1),
+                                     np.arange(m, n), [0, n - 1]]))
+    return t[keep], y[keep]
 
 
 def comparison_plot(comp, path: Path, measured=None) -> None:
@@ -29,7 +54,7 @@ def comparison_plot(comp, path: Path, measured=None) -> None:
     # Margins set by hand: constrained_layout measured every label of 8 panels at each save
     # (0.25 s of the default run's 0.8 s for this figure; issue 13).
     fig, axes = plt.subplots(4, 2, figsize=(13, 11))
-    fig.subplots_adjust(left=0.06, right=0.985, bottom=0.05, top=0.95, hspace=0.28, wspace=0.16)
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.05, top=0.95, hspace=0.28, wspace=0.18)
     axes = axes.ravel()
     for ax in axes[1: len(PANELS) + 1]:
         ax.sharex(axes[0])
@@ -41,15 +66,16 @@ def comparison_plot(comp, path: Path, measured=None) -> None:
         color = colors[i % len(colors)]
         label = rung if result.ok else f"{rung} (failed)"
         for ax, (name, ylabel, scale) in zip(axes, PANELS):
-            ax.plot(t, result[name] * scale, color=color, label=label, lw=1.4)
+            ax.plot(*thinned(t, result[name] * scale), color=color, label=label, lw=1.4)
             ax.set_ylabel(ylabel)
         ax = axes[len(PANELS)]
         for wheel, style in zip(("fl", "fr", "rl", "rr"), ("-", "--", "-.", ":")):
-            ax.plot(t, result[f"fz_{wheel}"] * WHEEL_PANEL[2], style, color=color, lw=1.0,
-                    label=f"{rung} {wheel}" if i == 0 else None)
+            ax.plot(*thinned(t, result[f"fz_{wheel}"] * WHEEL_PANEL[2]), style, color=color,
+                    lw=1.0, label=f"{rung} {wheel}" if i == 0 else None)
         ax.set_ylabel(WHEEL_PANEL[1])
         ax = axes[len(PANELS) + 1]
-        ax.plot(result["y"], result["x"], color=color, lw=1.4)
+        every = max(1, len(t) // MAX_POINTS)     # a path is smooth: every few samples draw it
+        ax.plot(result["y"][::every], result["x"][::every], color=color, lw=1.4)
     if measured is not None:
         for ax, (name, _, scale) in zip(axes, PANELS):
             if name in measured.channels:
@@ -57,9 +83,22 @@ def comparison_plot(comp, path: Path, measured=None) -> None:
                         alpha=0.7, label="measured", zorder=0)
     axes[len(PANELS) + 1].set_xlabel("y [m]")
     axes[len(PANELS) + 1].set_ylabel("x [m] (path)")
-    for ax in axes[: len(PANELS) + 1]:
+    for ax, name in zip(axes, [p[0] for p in PANELS] + [WHEEL_PANEL[0]]):
         ax.grid(True, alpha=0.3)
-    axes[len(PANELS) + 1].grid(True, alpha=0.3)
+        ax.locator_params(nbins=5)
+        low, high = ax.get_ylim()
+        if high - low < MIN_SPAN[name]:
+            middle = 0.5 * (low + high)
+            ax.set_ylim(middle - 0.5 * MIN_SPAN[name], middle + 0.5 * MIN_SPAN[name])
+    for ax in axes[: len(PANELS) - 1]:
+        # Time labels on the bottom panels only: the others share their axis (and each
+        # hidden row of labels is text matplotlib need not lay out: a third of the drawing).
+        ax.tick_params(labelbottom=False)
+    path_ax = axes[len(PANELS) + 1]
+    path_ax.grid(True, alpha=0.3)
+    low, high = path_ax.get_xlim()
+    if high - low < 1.0:         # a straight run: its lateral drift is round-off [m]
+        path_ax.set_xlim(0.5 * (low + high) - 0.5, 0.5 * (low + high) + 0.5)
     axes[1].legend(fontsize=8)
     axes[len(PANELS)].legend(fontsize=7, ncol=2)
     for ax in axes[len(PANELS) - 1: len(PANELS) + 1]:
