@@ -129,6 +129,8 @@ def also_saved_as(formats):
 # --------------------------------------------------------------------------- per manoeuvre
 
 def _figure(nrows=1, ncols=1, **kw):
+    # Each figure sets its margins by hand: constrained_layout measured every label at each
+    # save, 0.13-0.26 s a figure (issue 11's --all draws about twenty).
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -166,7 +168,8 @@ def lane_change_plot(comp, path: Path) -> Path:
 
     m, deck, derived = comp.manoeuvre, comp.deck, comp.derived
     layout = m.layout(deck.vehicle_width)
-    plt, fig, ax = _figure(figsize=(13, 4.5), constrained_layout=True)
+    plt, fig, ax = _figure(figsize=(13, 4.5))
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.12, top=0.91)
     for g in layout.gates:
         ax.fill_between([g.x_start, g.x_end], g.y_min, g.y_max, color="#e8f0e8", zorder=0)
     ax.plot(layout.cones[:, 0], layout.cones[:, 1], "^", color="#e07020", ms=7, label="cones")
@@ -189,7 +192,8 @@ def understeer_plot(comp, path: Path) -> Path:
     neutral-steer line, as the lecture draws it (ISO 4138)."""
     deck = comp.deck
     radius = abs(comp.manoeuvre.radius_m)
-    plt, fig, ax = _figure(figsize=(8, 6), constrained_layout=True)
+    plt, fig, ax = _figure(figsize=(8, 6))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.09, top=0.93)
     top = 0.0
     for rung, r, color in _sound(comp):
         late = r.time > comp.manoeuvre.ramp_start + 1.0
@@ -213,7 +217,8 @@ def bode_plot(comp, path: Path) -> Path:
     """Gain and phase of yaw rate and ay per hand-wheel angle from the swept sine, each rung,
     where the coherence is good."""
     m = comp.manoeuvre
-    plt, fig, axes = _figure(2, 2, figsize=(12, 7), sharex=True, constrained_layout=True)
+    plt, fig, axes = _figure(2, 2, figsize=(12, 7), sharex=True)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.08, top=0.89, hspace=0.12, wspace=0.22)
     for rung, r, color in _sound(comp):
         for col, (key, fr) in enumerate(m.responses(r).items()):
             good = (fr.frequency_hz >= m.f0_hz) & (fr.frequency_hz <= m.f1_hz) & (
@@ -236,7 +241,8 @@ def bode_plot(comp, path: Path) -> Path:
 def cost_accuracy_plot(advices: list, path: Path) -> Path:
     """Cost against accuracy: per rung and manoeuvre, the speed-up over the reference against
     the worst whole-run RMS deviation of yaw rate, ay, roll and sideslip."""
-    plt, fig, ax = _figure(figsize=(9, 6), constrained_layout=True)
+    plt, fig, ax = _figure(figsize=(9, 6))
+    fig.subplots_adjust(left=0.09, right=0.95, bottom=0.09, top=0.93)
     colors = _colours()
     rungs = []
     for a in advices:
