@@ -242,9 +242,13 @@ def format_advice(advices: list) -> str:
                   for s, m in zip(a.sentences(), a.metrics)]
         worst = {r: max((v for v in ch.values() if v == v), default=math.nan)
                  for r, ch in a.agreement_pct.items()}
-        if worst:
+        if worst and all(v != v for v in worst.values()):
+            lines.append("  whole run: not compared (the reference's yaw rate, ay, roll and "
+                         "sideslip hardly move)")
+        elif worst:
             lines.append("  whole run, worst of yaw rate/ay/roll/sideslip RMS: "
-                         + ", ".join(f"{r} {v:.1f} %" for r, v in worst.items()))
+                         + ", ".join(f"{r} {v:.1f} %" if v == v else f"{r} not compared"
+                                     for r, v in worst.items()))
     return "\n".join(lines)
 
 

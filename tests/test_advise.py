@@ -129,3 +129,20 @@ def test_a_metric_near_zero_is_judged_by_its_resolution():
     assert by["lateral_deviation_m"].enough == LADDER[1]           # 0.08 is 5 cm off
     from fidelity.advise import resolution
     assert resolution("cones_hit") == 0.0 and resolution("response_time_s") == 0.005
+
+
+def test_a_straight_run_says_it_was_not_compared_instead_of_nan():
+    """A coast-down's reference hardly yaws, rolls or slips: the whole-run line says so, it
+    does not print 'nan %' per rung."""
+    from fidelity.advise import format_advice
+
+    comp = _comparison({r: {"peak_yaw_rate_deg_s": 1.0} for r in LADDER}, WALLS)
+    for rung, result in comp.results.items():
+        result.channels["yaw_rate"] = 1e-12 * np.sin(result.time)   # round-off only
+        result.channels["ay"] = 1e-11 * np.sin(result.time)
+        result.channels["sideslip"] = 1e-13 * np.sin(result.time)
+    text = format_advice([advise(comp)])
+    assert "nan" not in text
+    assert "whole run: not compared (the reference's yaw rate, ay, roll and sideslip hardly move)" in text
+    assert "whole run, worst of" in format_advice([advise(_comparison(
+        {r: {"peak_yaw_rate_deg_s": 1.0} for r in LADDER}, WALLS))])
