@@ -13,6 +13,7 @@ workers write while the long runs go on instead of after them all.
 """
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import queue
 import signal
@@ -27,6 +28,10 @@ _COMMON = None
 
 def _start(func, common) -> None:
     global _FUNC, _COMMON
+    # What the worker inherits (modules, the deck) lives as long as it does: out of the
+    # collector's sight, a full collection walks only what the runs make (3 % of a
+    # coast-down), and forked pages stay shared instead of being touched by it.
+    gc.freeze()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     interrupt.in_worker()
     _FUNC, _COMMON = func, common
