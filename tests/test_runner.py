@@ -89,8 +89,11 @@ def test_the_recorded_rows_are_not_walked_by_the_garbage_collector():
     import gc
 
     rec = Recorder()
-    for i in range(3):
+    rec.append({"time": 0.0, "x": 0.0})
+    gc.collect()
+    before = len(gc.get_objects())
+    for i in range(1, 2001):
         rec.append({"time": 0.005 * i, "x": float(i)})
     gc.collect()
-    assert not any(gc.is_tracked(row) for row in rec._rows)
-    assert list(rec.channels()["x"]) == [0.0, 1.0, 2.0]
+    assert len(gc.get_objects()) - before < 20      # not 2000 rows' worth
+    assert list(rec.channels()["x"][:3]) == [0.0, 1.0, 2.0]
