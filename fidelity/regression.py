@@ -176,7 +176,10 @@ def plot_case(current: dict, baseline: dict | None, path: Path) -> Path:
              "roll": (math.degrees(1), "roll [deg]"), "sideslip": (math.degrees(1), "sideslip [deg]"),
              "vx": (3.6, "speed [km/h]"), "fz_fl": (1e-3, "Fz front left [kN]"),
              "fz_rr": (1e-3, "Fz rear right [kN]")}
-    fig, axes = plt.subplots(4, 2, figsize=(13, 11), sharex=True, constrained_layout=True)
+    fig, axes = plt.subplots(4, 2, figsize=(13, 11), sharex=True)
+    # Margins by hand, as the comparison figure's: constrained_layout measured every label at
+    # each save (a quarter of a second for each of CI's cases).
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.05, top=0.95, hspace=0.2, wspace=0.18)
     axes = axes.ravel()
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (rung, channels) in enumerate(current["channels"].items()):
