@@ -2,8 +2,9 @@
 step, and how far each metric moved (``compare-fidelity ... --step-check``).
 
 A metric a user reports must not move when the step is halved: one that moves by more than
-`TOLERANCE_PCT` (or, for a time, by more than one of the coarse steps) is flagged as not
-converged at that step.
+`TOLERANCE_PCT` is flagged as not converged at that step. A time is resolved to a step at
+best, so it may also move by one coarse step: a 0.17 s response time by 5 ms, a 113 s
+coast-down time by 1 % of it.
 """
 from __future__ import annotations
 
@@ -22,7 +23,8 @@ def step_check(coarse: Comparison, fine: Comparison, step: float) -> dict:
     coarse, fine : Comparison
         The same manoeuvre on the same rungs at `step` and at half of it.
     step : float
-        The coarse time step [s]: a time metric may move by one of it.
+        The coarse time step [s]: a time metric may move by one of it (or by `TOLERANCE_PCT`
+        of itself, when that is more).
     """
     out = {}
     for rung, values in coarse.metrics.items():
@@ -34,7 +36,7 @@ def step_check(coarse: Comparison, fine: Comparison, step: float) -> dict:
                 continue
             change = 100.0 * (other - value) / abs(value) if value else (0.0 if other == value else math.inf)
             if key.endswith("_s"):
-                converged = abs(other - value) <= step
+                converged = abs(other - value) <= max(step, 0.01 * TOLERANCE_PCT * abs(value))
             else:
                 converged = abs(change) <= TOLERANCE_PCT
             rows[key] = {"step": value, "half_step": other, "change_pct": change,
@@ -54,7 +56,7 @@ def format_step_check(check: dict, step: float) -> str:
         return "step check: no metric to compare"
     name_w = max(len(k) for k in keys)
     lines = [f"step check: {1000 * step:g} ms against {500 * step:g} ms, change in per cent "
-             f"(* moved more than {TOLERANCE_PCT:g} %, or a time by more than a step)",
+             f"(* moved more than {TOLERANCE_PCT:g} %, a time by more than that and a step)",
              " " * name_w + "".join(f"{r:>18}" for r in rungs)]
     for k in keys:
         cells = []

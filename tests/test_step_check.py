@@ -23,6 +23,17 @@ def test_a_moving_metric_is_flagged_and_a_still_one_is_not():
     assert "steady" not in check and "wall_time_s" not in check
 
 
+def test_a_long_time_may_move_by_its_tolerance_and_a_short_one_by_a_step():
+    coarse = comparison({"r": {"coast_down_time_s": 113.320, "response_time_s": 0.170,
+                               "time_to_90kmh_s": 10.0}})
+    fine = comparison({"r": {"coast_down_time_s": 113.350, "response_time_s": 0.166,
+                             "time_to_90kmh_s": 10.2}})
+    check = step_check(coarse, fine, 0.01)["r"]
+    assert check["coast_down_time_s"]["converged"]      # 30 ms of 113 s: 0.03 %
+    assert check["response_time_s"]["converged"]        # 4 ms: less than the 10 ms step
+    assert not check["time_to_90kmh_s"]["converged"]    # 0.2 s: 2 %, twenty steps
+
+
 def test_steady_metrics_hold_at_half_the_step(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     rung = rungs()[0]
