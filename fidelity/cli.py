@@ -19,6 +19,8 @@ import sys
 import textwrap
 from pathlib import Path
 
+from fidelity.constants import DEFAULT_STEP, QUASI_STATIC_STEP
+
 PROG = "compare-fidelity"
 
 RUN_EXAMPLES = f"""examples:
@@ -148,7 +150,9 @@ def _run_options(p, default_manoeuvre: str) -> None:
     p.add_argument("--transient-tyres", action="store_true",
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
-                   help="integration time step (default: 0.005)")
+                   help="integration time step of every run (default: each manoeuvre's own, "
+                        f"{DEFAULT_STEP:g}, or {QUASI_STATIC_STEP:g} for the quasi-static ones; "
+                        "--list shows which)")
     p.add_argument("--step-check", action="store_true",
                    help="rerun at half the step and report how far each metric moved "
                         "(step_check.json)")
@@ -193,7 +197,8 @@ def _list() -> int:
     print("manoeuvres (-p KEY=VALUE):")
     for name in names():
         m = make(name)
-        print(f"  {name}: {(type(m).__doc__ or '').strip().splitlines()[0]}")
+        print(f"  {name} (step {1e3 * m.step_s:g} ms): "
+              f"{(type(m).__doc__ or '').strip().splitlines()[0]}")
         for key, default, unit, doc in m.describe():
             print(f"      {key:<22}{default:>10g} {unit:<7} {doc}")
     return 0
@@ -344,7 +349,7 @@ def _run(args) -> int:
     from fidelity.derive import derive
     from fidelity.report import write_report
     from fidelity.roads import road
-    from fidelity.solver import DEFAULT_STEP
+    from fidelity.simulate import step_of
     from models import rungs
 
     if args.list:
@@ -357,9 +362,9 @@ def _run(args) -> int:
         if not 0.0 < args.road_mu <= 2.0:
             raise UserError(f"--road-mu {args.road_mu}: expected 0 < mu <= 2")
         surface = road(args.road, args.road_mu)
-        step = DEFAULT_STEP if args.step is None else args.step
-        if not 0.0 < step <= 0.02:
-            raise UserError(f"--step {step}: expected 0 < step <= 0.02 s")
+        if args.step is not None and not 0.0 < args.step <= 0.02:
+            raise UserError(f"--step {args.step}: expected 0 < step <= 0.02 s")
+        steps = {m.name: step_of(m, args.step) for m in manoeuvres}
         jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
         if not 1 <= jobs <= 256:
             raise UserError(f"--jobs {jobs}: expected 1 to 256")
@@ -439,14 +444,15 @@ def _run(args) -> int:
 
     try:
         try:
-            comps = run_comparisons(deck, manoeuvres, chosen, step=step,
+            comps = run_comparisons(deck, manoeuvres, chosen, step=steps,
                                     then=then if overlapped else None, **options)
             checks = {}
             if args.step_check:
                 from fidelity.step_check import step_check
 
-                fine = run_comparisons(deck, manoeuvres, chosen, step=0.5 * step, **options)
-                checks = {name: step_check(comps[name], fine[name], step) for name in comps}
+                fine = run_comparisons(deck, manoeuvres, chosen,
+                                       step={n: 0.5 * h for n, h in steps.items()}, **options)
+                checks = {name: step_check(comps[name], fine[name], steps[name]) for name in comps}
         finally:
             close()
         if not overlapped:
@@ -478,7 +484,7 @@ def _run(args) -> int:
             if name in checks:
                 from fidelity.step_check import format_step_check
 
-                print(format_step_check(checks[name], step) + "\n")
+                print(format_step_check(checks[name], steps[name]) + "\n")
     if measured is not None:
         print(_format_measured(next(iter(measured_errors.values()))) + "\n")
     if getattr(args, "markdown", False):

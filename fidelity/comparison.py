@@ -16,7 +16,7 @@ from fidelity.deck import Deck
 from fidelity.derive import Derived, derive
 from fidelity.io import fresh_folder, write_json
 from fidelity.results import Result
-from fidelity.simulate import DEFAULT_STEP, simulate
+from fidelity.simulate import simulate, step_of
 from models import rungs as registered_rungs
 
 
@@ -69,7 +69,8 @@ class Comparison:
         return [r for r, res in self.results.items() if not res.ok]
 
 
-COST_KEYS = ("wall_time_s", "real_time_factor", "dof", "retried_steps")
+# What a run cost and how it was solved: shown with the metrics, never compared as one.
+COST_KEYS = ("step_s", "wall_time_s", "real_time_factor", "dof", "retried_steps")
 RESULT_FILES = ("metrics.json", "deviation.json", "derived.json", "comparison.png",
                 "step_check.json", "advice.json", "runs.mf4", "measured.json", "report.md",
                 "report.html", "trajectory.png", "understeer.png", "bode.png", "cost_accuracy.png",
@@ -86,7 +87,7 @@ def _is_number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
-def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAULT_STEP,
+def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float | None = None,
                    progress: Callable[[str], None] | None = None, road=None,
                    transient_tyres: bool = False, derived: Derived | None = None,
                    jobs: int = 1) -> Comparison:
@@ -104,7 +105,8 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float = DEFAUL
                            jobs=jobs)[manoeuvre.name]
 
 
-def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float = DEFAULT_STEP,
+def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str],
+                    step: float | dict[str, float] | None = None,
                     on_done: Callable | None = None, road=None, transient_tyres: bool = False,
                     derived: Derived | None = None, jobs: int = 1,
                     then: Callable | None = None) -> dict:
@@ -114,6 +116,9 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
     ----------
     manoeuvres : list
         Manoeuvre objects (distinct names).
+    step : float or dict, optional
+        Time step [s] of every run, or {manoeuvre name: step}; a manoeuvre not given one runs
+        at its own (`fidelity.simulate.step_of`).
     on_done : callable, optional
         ``on_done(done, total, manoeuvre_name, rung, result)`` after each run, in the order
         they finish.
@@ -134,13 +139,15 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
         {manoeuvre name: Comparison}, in the order of `manoeuvres`.
     """
     derived = derived or derive(deck)
-    # Longest first (simulated time, then the ladder's costlier rungs), so that the last
+    steps = {m.name: step_of(m, step.get(m.name) if isinstance(step, dict) else step)
+             for m in manoeuvres}
+    # Longest first (steps to take, then the ladder's costlier rungs), so that the last
     # worker to finish is not the one that drew the coast-down on the linkage.
     order = registered_rungs()
     rank = {r: (order.index(r) if r in order else len(order)) for r in rungs}
-    tasks = sorted(((m, rung) for m in manoeuvres for rung in rungs),
-                   key=lambda t: (-t[0].end_time, -rank[t[1]]))
-    common = (deck, step, road, transient_tyres, derived)
+    tasks = sorted(((m, rung, steps[m.name]) for m in manoeuvres for rung in rungs),
+                   key=lambda t: (-t[0].end_time / t[2], -rank[t[1]]))
+    common = (deck, road, transient_tyres, derived)
     results, metrics, comps = {}, {}, {}
     by_name = {m.name: m for m in manoeuvres}
     left = {m.name: len(rungs) for m in manoeuvres}
@@ -175,13 +182,13 @@ def run_comparisons(deck: Deck, manoeuvres: list, rungs: list[str], step: float 
 def _simulate_task(task, common):
     """One run and its metrics (computed where it ran: a sweep's spectra, a lane change's
     cones take a while)."""
-    m, rung = task
+    m, rung, step = task
     deck, derived = common[0], common[-1]
-    result = _simulate_safely(m, rung, *common)
+    result = _simulate_safely(m, rung, step, *common)
     return (m.name, rung), result, _metrics_of(result, m, deck, derived)
 
 
-def _simulate_safely(manoeuvre, rung, deck, step, road, transient_tyres, derived) -> Result:
+def _simulate_safely(manoeuvre, rung, step, deck, road, transient_tyres, derived) -> Result:
     t0 = time.perf_counter()
     try:
         return simulate(deck, rung, manoeuvre, step=step, road=road,
@@ -222,6 +229,8 @@ def _metrics_of(result: Result, manoeuvre, deck, derived) -> dict:
             result.meta.setdefault("message", f"metrics failed: {exc}")
     # Numbers as floats; a verdict-like metric ("understeer") stays a string.
     values = {k: (v if isinstance(v, str) else float(v)) for k, v in values.items()}
+    if result.meta.get("step_s") is not None:
+        values["step_s"] = float(result.meta["step_s"])
     values["wall_time_s"] = float(result.meta.get("wall_time_s", 0.0))
     values["real_time_factor"] = float(result.meta.get("real_time_factor", 0.0))
     if result.meta.get("dof") is not None:

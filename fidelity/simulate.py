@@ -14,20 +14,27 @@ import time as _time
 
 from fidelity import interrupt
 from fidelity.channels import add_tyres_and_inputs, body_channels
+from fidelity.constants import DEFAULT_STEP
 from fidelity.deck import Deck
 from fidelity.derive import Derived, derive
 from fidelity.results import Recorder, Result
-from fidelity.solver import (DEFAULT_STEP, SimulationFailed, current_coordinates,
+from fidelity.solver import (SimulationFailed, current_coordinates,
                              degrees_of_freedom, dynamic_settings, new_system, quiet_solver,
                              solve_static, step_start_time)
 from fidelity.vehicle import BuildOptions, Vehicle
 from models import builder
 
-__all__ = ["DEFAULT_STEP", "SimulationFailed", "build", "static_equilibrium", "simulate"]
+__all__ = ["DEFAULT_STEP", "SimulationFailed", "build", "static_equilibrium", "simulate", "step_of"]
 
 # Past these the car has rolled over or spun: the run ends there with that verdict.
 ROLL_LIMIT = math.radians(45.0)
 SIDESLIP_LIMIT = math.radians(60.0)
+
+
+def step_of(manoeuvre, step: float | None = None) -> float:
+    """The time step [s] a run of `manoeuvre` uses: `step` when given, else the manoeuvre's
+    own ``step_s`` (`DEFAULT_STEP` for one that has none)."""
+    return float(step) if step is not None else float(getattr(manoeuvre, "step_s", DEFAULT_STEP))
 
 
 def build(rung: str, deck: Deck, derived: Derived | None = None, road=None,
@@ -50,7 +57,7 @@ def static_equilibrium(mbs, vehicle: Vehicle):
     return current_coordinates(mbs)
 
 
-def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=None,
+def simulate(deck: Deck, rung: str, manoeuvre, step: float | None = None, road=None,
              transient_tyres: bool = False, derived: Derived | None = None) -> Result:
     """Run one manoeuvre on one rung.
 
@@ -62,9 +69,10 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
         Fidelity name (see `models.rungs`).
     manoeuvre : object
         Has ``name``, ``params``, ``initial_speed`` [m/s], ``end_time`` [s] and
-        ``driver(vehicle) -> callable(t, channels) -> None`` that sets ``vehicle.inputs``.
-    step : float
-        Time step [s].
+        ``driver(vehicle) -> callable(t, channels) -> None`` that sets ``vehicle.inputs``;
+        ``step_s`` [s] if it runs at a step of its own.
+    step : float, optional
+        Time step [s]; the manoeuvre's own (`step_of`) when None.
     road : tyres.contact.Road, optional
         Road (flat, mu 1 by default).
     transient_tyres : bool
@@ -84,6 +92,7 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float = DEFAULT_STEP, road=
     from tyres.kernel import warm_up
 
     warm_up()         # a first run's compiling is not the run's cost
+    step = step_of(manoeuvre, step)
     wall0 = _time.perf_counter()
     meta = {"rung": rung, "deck": deck.name, "manoeuvre": manoeuvre.name,
             "params": dict(manoeuvre.params), "step_s": step, "status": "ok", "message": "",

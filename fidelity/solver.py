@@ -7,8 +7,6 @@ from contextlib import contextmanager
 
 import exudyn as exu
 
-DEFAULT_STEP = 0.005     # [s]
-
 
 class SimulationFailed(RuntimeError):
     """A run that could not go on; the message says when and why."""

@@ -75,7 +75,7 @@ class Study:
     deck: Path
     deck_params: dict
     rungs: tuple
-    step: float
+    step: float | None          # [s]; None: each manoeuvre at its own `step_s`
     transient_tyres: bool
     road: str
     manoeuvres: tuple
@@ -133,7 +133,6 @@ def load_study(name_or_path: str | Path) -> Study:
     import yaml
 
     from fidelity.deck import DeckError, resolve_deck_path
-    from fidelity.solver import DEFAULT_STEP
     from models import rungs as ladder
     from tyres import yaml12
 
@@ -174,8 +173,8 @@ def load_study(name_or_path: str | Path) -> Study:
             or len(set(chosen)) != len(chosen)):
         r.fail("rungs", f"'all' or a list of distinct rungs from {', '.join(available)}",
                data.get("rungs"))
-    step = data.get("step_s", DEFAULT_STEP)
-    if not _real(step) or not 0.0 < step <= 0.02:
+    step = data.get("step_s")     # None: each manoeuvre at its own
+    if step is not None and (not _real(step) or not 0.0 < step <= 0.02):
         r.fail("step_s", "a time step 0 < step <= 0.02 s", step)
     transient = data.get("transient_tyres", False)
     if not isinstance(transient, bool):
@@ -186,7 +185,8 @@ def load_study(name_or_path: str | Path) -> Study:
     study = Study(
         source=path, name=name, description=str(data.get("description", "")).strip(),
         deck=deck_path, deck_params=r.key_values(data.get("deck_params") or {}, "deck_params"),
-        rungs=tuple(c for c in available if c in chosen), step=float(step),
+        rungs=tuple(c for c in available if c in chosen),
+        step=None if step is None else float(step),
         transient_tyres=transient, road=r.text(data.get("road", "dry"), "road"),
         manoeuvres=r.manoeuvres(data["manoeuvres"]),
         ballast_sets=r.mass_sets(data.get("ballast_sets") or {}, "ballast_sets"),

@@ -191,6 +191,7 @@ def _road(study: Study, spec: str, where: str):
 
 def _case(study, spec, order, values, columns, deck, derived, effective, sets, road_spec,
           road) -> Case:
+    from fidelity.simulate import step_of
     from manoeuvres import make
 
     known = {k for k, *_ in make(spec.name).describe()}
@@ -220,7 +221,7 @@ def _case(study, spec, order, values, columns, deck, derived, effective, sets, r
                     for s in sets for b in s.items],
         "road": road_spec, "road_model": repr(road),
         "manoeuvre": spec.name, "params": _jsonable(manoeuvre.params),
-        "rungs": list(study.rungs), "step_s": study.step,
+        "rungs": list(study.rungs), "step_s": step_of(manoeuvre, study.step),
         "transient_tyres": study.transient_tyres,
     }
     digest = hashlib.sha256(json.dumps(definition, sort_keys=True).encode()).hexdigest()[:12]
@@ -228,7 +229,7 @@ def _case(study, spec, order, values, columns, deck, derived, effective, sets, r
     case_id = f"{re.sub(r'[^A-Za-z0-9_.-]+', '_', slug)[:120]}-{digest}"
     return Case(id=case_id, order=order, manoeuvre_label=spec.label, values=shown,
                 definition=definition, deck=deck, derived=derived, road=road,
-                manoeuvre=manoeuvre, rungs=study.rungs, step=study.step,
+                manoeuvre=manoeuvre, rungs=study.rungs, step=definition["step_s"],
                 transient_tyres=study.transient_tyres)
 
 

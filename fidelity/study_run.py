@@ -76,7 +76,7 @@ def run_one(case_id: str, rung: str, deck, derived, road, manoeuvre, step: float
     from fidelity.comparison import _metrics_of, _simulate_safely
 
     try:
-        result = _simulate_safely(manoeuvre, rung, deck, step, road, transient_tyres, derived)
+        result = _simulate_safely(manoeuvre, rung, step, deck, road, transient_tyres, derived)
         return case_id, rung, _metrics_of(result, manoeuvre, deck, derived)
     except Exception as exc:     # whatever else went wrong is this run's, never the study's
         return case_id, rung, {"status": "failed", "message": f"{type(exc).__name__}: {exc}",

@@ -3,7 +3,7 @@ verdict and metrics.
 
 A manoeuvre is a frozen dataclass deriving from `Manoeuvre` whose fields are its parameters,
 each declared with `param` (default, unit, what it is, the range a value must lie in). The
-runner (`fidelity.simulate`) reads ``initial_speed`` and ``end_time``, calls
+runner (`fidelity.simulate`) reads ``initial_speed``, ``end_time`` and ``step_s``, calls
 ``driver(vehicle)`` once and the driver it returns every step, and ``verdict(t, channels)``
 every step: a non-empty verdict ("left the lane", "stopped") ends the run early and is
 reported with the metrics. A manoeuvre supplies the path and the inputs; the controllers in
@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import MISSING, asdict, dataclass, field, fields, replace
+
+from fidelity.constants import DEFAULT_STEP
 
 
 def param(default: float, unit: str, doc: str, low: float | None = None,
@@ -43,6 +45,10 @@ class Manoeuvre:
     name = "manoeuvre"
     # The metric a summary table shows first (README, benchmarks/bench_catalogue.py).
     headline = ""
+    # Time step [s] the runner uses unless the user gives one (`--step`): the largest at which
+    # this manoeuvre's metrics hold when it is halved. Not a parameter: it does not change
+    # the test, only how finely it is solved.
+    step_s = DEFAULT_STEP
 
     @classmethod
     def from_params(cls, params: dict) -> "Manoeuvre":

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fidelity.constants import QUASI_STATIC_STEP
 from fidelity.deck import AIR_DENSITY
 from manoeuvres.base import Manoeuvre, param
 from manoeuvres.controllers import Throttle
@@ -68,6 +69,7 @@ class CoastDown(Manoeuvre):
 
     name = "coast_down"
     headline = "coast_down_time_s"
+    step_s = QUASI_STATIC_STEP
     speed_kmh: float = param(100.0, "km/h", "speed at the start, the first mark", low=10.0,
                              high=250.0)
     final_speed_kmh: float = param(30.0, "km/h", "the run ends below this speed, the last "

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fidelity.constants import G
+from fidelity.constants import G, QUASI_STATIC_STEP
 from manoeuvres import metrics as M
 from manoeuvres.base import Manoeuvre, param
 from manoeuvres.controllers import PathFollower, SpeedController
@@ -30,6 +30,7 @@ class ConstantRadius(Manoeuvre):
 
     name = "constant_radius"
     headline = "understeer_gradient_deg_per_g"
+    step_s = QUASI_STATIC_STEP
     radius_m: float = param(33.0, "m", "circle radius, > 0 turning left", low=-1e4, high=1e4,
                             mirror=True)
     speed_start_kmh: float = param(20.0, "km/h", "speed on entering the circle", low=5.0,

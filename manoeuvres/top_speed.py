@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fidelity.constants import QUASI_STATIC_STEP
 from manoeuvres.base import Manoeuvre, param
 from manoeuvres.controllers import Throttle
 
@@ -26,6 +27,7 @@ class TopSpeed(Manoeuvre):
 
     name = "top_speed"
     headline = "top_speed_kmh"
+    step_s = QUASI_STATIC_STEP
     speed_kmh: float = param(200.0, "km/h", "speed at the start (near below the top speed: "
                              "the last approach is slow)", low=10.0, high=500.0)
     end_s: float = param(30.0, "s", "longest run", low=1.0, high=3600.0)

@@ -139,3 +139,33 @@ def test_a_steady_state_that_is_not_steady_says_so(deck):
     assert out["steady"] == 0.0 and out["yaw_rate_ss_variation_pct"] > 100 * STEADY_TOL
     calm = StepSteer().metrics(simulate(deck, rungs()[0], StepSteer()), deck, None)
     assert calm["steady"] == 1.0 and calm["yaw_rate_ss_variation_pct"] < 100 * STEADY_TOL
+
+
+# The quasi-static tests run at twice the default step (`manoeuvres.base.Manoeuvre.step_s`):
+# what they measure changes over seconds. Measured on every rung, `--step-check` at 10 ms:
+# no metric moved by more than 0.23 % (constant radius, understeer gradient at 0 g).
+@pytest.mark.parametrize("name", ["coast_down", "constant_radius", "top_speed"])
+def test_a_quasi_static_manoeuvre_holds_at_half_its_own_step(name):
+    from fidelity.derive import derive
+    from manoeuvres import make
+
+    deck, m = load_deck("sedan"), make(name)
+    assert m.step_s == 2 * DEFAULT_STEP
+    derived = derive(deck)
+    rung = rungs()[-1]                   # the linkage: the stiffest system of the ladder
+    own = simulate(deck, rung, m, derived=derived)
+    half = simulate(deck, rung, m, step=m.step_s / 2, derived=derived)
+    assert own.meta["step_s"] == m.step_s and half.meta["step_s"] == m.step_s / 2
+    assert own.ok and half.ok and own.meta["retried_steps"] == 0
+    coarse, fine = m.metrics(own, deck, derived), m.metrics(half, deck, derived)
+    compared = 0
+    for key, value in coarse.items():
+        other = fine.get(key)
+        if isinstance(value, bool) or not isinstance(value, float) or not math.isfinite(value):
+            continue
+        compared += 1
+        if key.endswith("_s"):        # a time is resolved to a step at best
+            assert abs(other - value) <= max(m.step_s, 0.005 * abs(value)), (key, value, other)
+        else:
+            assert other == pytest.approx(value, rel=0.005, abs=1e-9), key
+    assert compared >= 4
