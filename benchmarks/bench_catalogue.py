@@ -25,8 +25,8 @@ def main() -> None:
     args = parser.parse_args()
     deck = load_deck("sedan")
     ladder = rungs()
-    print(f"sedan deck, default parameters, 5 ms step; {platform.machine()}, "
-          f"Python {platform.python_version()}")
+    print("sedan deck, default parameters, each manoeuvre at its own step; "
+          f"{platform.machine()}, Python {platform.python_version()}")
     if args.markdown:
         print("\n| manoeuvre | headline metric | " + " | ".join(ladder) + " |")
         print("|---|---|" + "---|" * len(ladder))
