@@ -249,6 +249,7 @@ def cost_accuracy_plot(advices: list, path: Path) -> Path:
         for rung in a.agreement_pct:
             if rung not in rungs:
                 rungs.append(rung)
+    drawn = []
     for i, rung in enumerate(rungs):
         xs, ys, names = [], [], []
         for a in advices:
@@ -260,6 +261,7 @@ def cost_accuracy_plot(advices: list, path: Path) -> Path:
             xs.append(worst)
             ys.append(a.wall_time_s[a.reference] / a.wall_time_s[rung])
             names.append(a.manoeuvre)
+        drawn += xs
         if xs:
             ax.scatter(xs, ys, color=colors[i % len(colors)], label=rung, s=30)
         for x, y, name in zip(xs, ys, names):
@@ -267,8 +269,13 @@ def cost_accuracy_plot(advices: list, path: Path) -> Path:
                         textcoords="offset points")
     from matplotlib.ticker import FormatStrFormatter
 
-    if ax.get_legend_handles_labels()[0]:      # a log axis needs a point to scale to
-        ax.set_xscale("log")
+    if drawn:
+        # Deviations span decades; a rung that agrees exactly (0 %) still gets a place, on a
+        # linear stretch below 0.01 %.
+        if min(drawn) > 0.0:
+            ax.set_xscale("log")
+        else:
+            ax.set_xscale("symlog", linthresh=0.01)
         for axis in (ax.xaxis.set_major_formatter, ax.xaxis.set_minor_formatter):
             axis(FormatStrFormatter("%g"))
     ax.set(xlabel="worst whole-run RMS deviation from the reference [% of its peak]",

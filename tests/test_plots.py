@@ -79,3 +79,20 @@ def test_round_off_on_a_straight_run_is_drawn_flat(tmp_path):
     low, high = axes[5].get_ylim()                    # speed: a real span, autoscaled
     assert high - low > MIN_SPAN["vx"]
     assert (tmp_path / "c.png").stat().st_size > 10_000
+
+
+def test_a_rung_that_agrees_exactly_is_drawn_on_the_cost_chart(tmp_path):
+    """A deviation of 0 % (the same model under two names) has no place on a log axis:
+    matplotlib warned and dropped the point."""
+    import warnings
+    from types import SimpleNamespace
+
+    from fidelity.plots import cost_accuracy_plot
+
+    advice = SimpleNamespace(manoeuvre="step_steer", reference="linkage",
+                             agreement_pct={"lumped_mass": {"yaw_rate": 0.0, "ay": 0.0}},
+                             wall_time_s={"linkage": 0.3, "lumped_mass": 0.15})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        path = cost_accuracy_plot([advice], tmp_path / "cost.png")
+    assert path.stat().st_size > 10_000
