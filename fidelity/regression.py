@@ -154,12 +154,17 @@ def compare(current: dict, baseline: dict) -> list[str]:
         now = current["channels"].get(rung)
         if now is None:
             continue
-        n = min(len(now["time"]), len(channels["time"]))
+        # At the baseline's sample times, over the span both cover: a run at another step, or
+        # one that ended a sample sooner, is thinned onto other times.
+        t_ref, t_now = np.asarray(channels["time"], float), np.asarray(now["time"], float)
+        both = ((t_ref >= t_now[0]) & (t_ref <= t_now[-1])) if len(t_now) else t_ref < -np.inf
         for c in CHANNELS:
-            ref = np.asarray(channels[c][:n])
-            value = np.asarray(now[c][:n])
+            ref = np.asarray(channels[c], float)
             span = max(float(np.ptp(ref)), 1e-12)
-            worst = float(np.max(np.abs(value - ref))) if n else 0.0
+            worst = 0.0
+            if both.any():
+                value = np.interp(t_ref[both], t_now, np.asarray(now[c], float))
+                worst = float(np.max(np.abs(value - ref[both])))
             if worst > max(CHANNEL_TOL * span, CHANNEL_FLOOR[c]):
                 problems.append(f"{rung}.{c}: differs by {worst:.3g} ({100 * worst / span:.1f} % "
                                 f"of its range)")

@@ -76,3 +76,23 @@ def test_a_channel_at_round_off_is_judged_by_what_it_resolves(current):
     drifted = copy.deepcopy(base)
     drifted["channels"]["roll_stiffness"]["yaw_rate"][-1] = 2 * CHANNEL_FLOOR["yaw_rate"]
     assert any("roll_stiffness.yaw_rate" in p for p in compare(drifted, base))
+
+
+def test_channels_are_compared_at_the_baselines_times(current):
+    """A run at another step is thinned onto other times: the channels are compared where the
+    baseline has samples, not sample by sample (which compared 20 ms with 40 ms)."""
+    import numpy as np
+
+    name = CASES[0][0]
+    base = current[name]
+    denser = copy.deepcopy(base)
+    for rung, channels in denser["channels"].items():
+        t = np.asarray(channels["time"])
+        fine = np.sort(np.concatenate([t, 0.5 * (t[1:] + t[:-1])]))
+        denser["channels"][rung] = {c: np.interp(fine, t, channels[c]).tolist()
+                                    for c in channels}
+    assert compare(denser, base) == []
+    shifted = copy.deepcopy(denser)
+    ay = shifted["channels"]["linkage"]["ay"]
+    shifted["channels"]["linkage"]["ay"] = [v * 1.05 for v in ay]
+    assert any("linkage.ay" in p for p in compare(shifted, base))
