@@ -103,7 +103,8 @@ def comparison_plot(comp, path: Path, measured=None) -> None:
     axes[len(PANELS)].legend(fontsize=7, ncol=2)
     for ax in axes[len(PANELS) - 1: len(PANELS) + 1]:
         ax.set_xlabel("time [s]")
-    params = ", ".join(f"{k}={v:g}" for k, v in comp.manoeuvre.params.items())
+    shown = getattr(comp.manoeuvre, "shown_params", lambda: comp.manoeuvre.params)()
+    params = ", ".join(f"{k}={v:g}" for k, v in shown.items())
     fig.suptitle(f"{comp.deck.name}: {comp.manoeuvre.name} ({params})", fontsize=11)
     _save(plt, fig, Path(path))
 

@@ -93,6 +93,16 @@ class Manoeuvre:
     def params(self) -> dict:
         return asdict(self)
 
+    def unused_params(self) -> set[str]:
+        """Parameters another one's value switches off in this instance (a step steer aimed at
+        an ay ignores its hand-wheel angle): left out of titles. None by default."""
+        return set()
+
+    def shown_params(self) -> dict:
+        """The parameters that make this instance what it is, for titles and labels."""
+        unused = self.unused_params()
+        return {k: v for k, v in self.params.items() if k not in unused}
+
     def mirrored(self) -> "Manoeuvre":
         """The same manoeuvre to the other side."""
         return replace(self, **{f.name: -getattr(self, f.name) for f in fields(self)

@@ -38,6 +38,9 @@ class StepSteer(Manoeuvre):
         "steady-state steer curve on a dry road, the same on every rung and road (0: "
         "handwheel_deg is used)", low=-1.5, high=1.5, mirror=True)
 
+    def unused_params(self) -> set[str]:
+        return {"handwheel_deg"} if self.lateral_acceleration_g else {"lateral_acceleration_g"}
+
     def check(self) -> None:
         if self.end_s <= self.start_s + self.ramp_s:
             raise ValueError("step_steer: end_s: expected a time after the ramp "

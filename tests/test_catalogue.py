@@ -34,3 +34,19 @@ def test_the_catalogue_names_what_it_builds():
         assert m.initial_speed > 0 and m.end_time > 0
         for key, default, unit, doc in m.describe():
             assert unit and doc, (name, key)
+
+
+def test_a_title_leaves_out_a_parameter_the_others_switch_off():
+    """A step steer sized by hand wheel has no target ay (0 means 'not used'), and one aimed
+    at an ay has no hand-wheel angle of its own: neither belongs in a plot's title."""
+    from manoeuvres import make
+
+    by_angle = make("step_steer")
+    assert "lateral_acceleration_g" not in by_angle.shown_params()
+    assert by_angle.shown_params()["handwheel_deg"] == 20.0
+    aimed = make("step_steer", {"lateral_acceleration_g": 0.3})
+    assert "handwheel_deg" not in aimed.shown_params()
+    assert aimed.shown_params()["lateral_acceleration_g"] == 0.3
+    assert set(aimed.params) - set(aimed.shown_params()) == {"handwheel_deg"}
+    coast = make("coast_down")
+    assert coast.shown_params() == coast.params
