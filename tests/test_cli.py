@@ -395,3 +395,21 @@ def test_a_full_disk_while_the_workers_write_is_one_line_and_no_half_folder(tmp_
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) in ([], ["lift_off_turn_in"])
     if (tmp_path / "o" / "lift_off_turn_in").exists():       # written whole, if at all
         assert (tmp_path / "o" / "lift_off_turn_in" / "comparison.png").exists()
+
+
+def test_each_manoeuvre_runs_at_its_own_step_unless_told(tmp_path, monkeypatch):
+    """The quasi-static top speed at its 10 ms, the step steer at 5 ms; --step sets both."""
+    monkeypatch.chdir(tmp_path)
+    args = ["-m", "top_speed,step_steer", "-f", "roll_stiffness", "-p", "end_s=5",
+            "-p", "hold_s=0.2", "-q"]
+    assert main(args + ["--out", "own"]) == 0
+    assert main(args + ["--out", "told", "--step", "0.004"]) == 0
+
+    def step(folder, name):
+        return json.loads((tmp_path / folder / name / "metrics.json").read_text())[
+            "roll_stiffness"]["step_s"]
+
+    assert (step("own", "top_speed"), step("own", "step_steer")) == (0.01, 0.005)
+    assert (step("told", "top_speed"), step("told", "step_steer")) == (0.004, 0.004)
+    rows = list(csv.DictReader((tmp_path / "own" / "top_speed" / "roll_stiffness.csv").open()))
+    assert float(rows[1]["time"]) - float(rows[0]["time"]) == pytest.approx(0.01)
