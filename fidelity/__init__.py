@@ -27,7 +27,8 @@ def compare(deck, manoeuvres, rungs=None, *, params: dict | None = None, jobs: i
     jobs : int
         Runs at a time in worker processes.
     **options
-        ``step`` [s], ``road``, ``transient_tyres`` of `fidelity.comparison.run_comparisons`.
+        ``step`` [s] (default: each manoeuvre its own, `Manoeuvre.step_s`), ``road``,
+        ``transient_tyres`` of `fidelity.comparison.run_comparisons`.
 
     Returns
     -------
