@@ -297,7 +297,8 @@ class PathFollower:
     line and a cone touched on every rung with K; 0.13 m and clear with the curve).
 
     Errors are measured at the CG along the path: e the lateral offset (> 0 left of it),
-    e_chi the course (the direction of travel, yaw + sideslip) less the path's heading. In
+    e_chi the course (the direction of travel, yaw + sideslip) less the path's heading, both
+    for the state a step ahead, when the angle set now is met. In
     distance s along the path, e'' = -k1 e - k2 e' with k1 = 1/(v T)^2 and k2 = 2/(v T):
     the same decay in time at every speed, so one set of gains serves every rung and every
     speed from 50 to 120 km/h.
@@ -363,12 +364,26 @@ class PathFollower:
     def handwheel(self, t: float, ch: dict) -> float:
         """Hand-wheel angle [rad] for this step from the body channels (x, y, yaw, sideslip, vx)."""
         v = max(abs(ch["vx"]), 5.0)        # below walking pace the gains would run away
-        s, e, heading, _ = self.path.nearest(ch["x"], ch["y"])
-        self.lateral_error = e
-        course = ch["yaw"] + ch["sideslip"] - heading
-        course = (course + math.pi) % (2.0 * math.pi) - math.pi
         dt = 0.0 if self.t_last is None else t - self.t_last
         self.t_last = t
+        x, y, course = ch["x"], ch["y"], ch["yaw"] + ch["sideslip"]
+        if dt > 0.0:
+            # The angle set now is met a step on (the hand wheel is a position constraint the
+            # solver meets at the step's end): steer for the state then, the position moved
+            # along the velocity and the course turned at the yaw rate over the last step's
+            # length, so that the loop's delay is not the step's (ISO 3888-1: the path error
+            # moved 3 %, the peak yaw rate 1.3 %, at half the step; the course turned at ay / v
+            # instead takes in the accelerations' noise, which set the linkage oscillating
+            # at 2.5 ms).
+            vx, vy, yaw = ch["vx"], ch["vy"], ch["yaw"]
+            c, sn = math.cos(yaw), math.sin(yaw)
+            x += dt * (c * vx - sn * vy)
+            y += dt * (sn * vx + c * vy)
+            course += dt * ch["yaw_rate"]
+        s, e, heading, _ = self.path.nearest(x, y)
+        self.lateral_error = e
+        course = course - heading
+        course = (course + math.pi) % (2.0 * math.pi) - math.pi
         self.error_integral += e * dt
         reach = v * self.T
         kappa = (self.path.curvature_at(s + self.preview_time * v)

@@ -9,7 +9,7 @@ from fidelity.simulate import simulate
 from manoeuvres.lane_change import LaneChange
 from models import rungs
 
-# The lecture's 100 km/h: clean on every rung by 42-47 mm, 0.12-0.13 m off the line (with a
+# The lecture's 100 km/h: clean on every rung by 34-49 mm, 0.12-0.13 m off the line (with a
 # linear understeer feed-forward every rung touched a cone, 0.20-0.22 m off it).
 CLEAN = LaneChange(speed_kmh=100.0)
 
@@ -27,6 +27,20 @@ def test_iso3888_1_is_passed_on_every_rung_with_the_same_gains(clean_runs, rung,
     assert m["cones_hit"] == 0 and m["passed"] == 1.0
     assert m["max_path_error_m"] < 0.15
     assert m["exit_speed_kmh"] == pytest.approx(100.0, abs=1.0)    # throttle held
+
+
+@pytest.mark.parametrize("rung", [rungs()[0], rungs()[-1]])
+def test_the_closed_loop_holds_at_half_the_step(clean_runs, rung, deck, derived):
+    """The driver steers for the state a step ahead, when its angle is met: the path does not
+    depend on the step. Steering for the state it read, the path error moved 3 % and the
+    peak sideslip 1.2 % between 5 and 2.5 ms."""
+    own = CLEAN.metrics(clean_runs[rung], deck, derived)
+    half = CLEAN.metrics(simulate(deck, rung, CLEAN, step=CLEAN.step_s / 2, derived=derived),
+                         deck, derived)
+    assert half["max_path_error_m"] == pytest.approx(own["max_path_error_m"], rel=0.01)
+    assert half["worst_excursion_m"] == pytest.approx(own["worst_excursion_m"], abs=0.004)
+    for key in ("peak_ay_g", "peak_yaw_rate_deg_s", "peak_sideslip_deg", "peak_handwheel_deg"):
+        assert half[key] == pytest.approx(own[key], rel=0.006), key
 
 
 def test_right_hand_change_mirrors_the_left(deck, derived):
