@@ -145,10 +145,16 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
         verdict = _lost_control(channels) if not problem else ""
         if not problem and not verdict and judge is not None:
             verdict = judge(t, channels)
+        vehicle.sense(mbs, h, t)        # tyres at this state: their channels belong to t
+        # With the inputs acting at t (set a step before), as the hand wheel's angle is.
+        channels = add_tyres_and_inputs(channels, vehicle)
         if not problem:
-            drive(t, channels)
-        vehicle.step(mbs, h, t, body)   # tyres at this state: their channels belong to t
-        recorder.append(add_tyres_and_inputs(channels, vehicle))
+            # Inputs set now act at the step's end (a pre-step load, a constraint's offset,
+            # enter the equations there): the driver is asked for that time. Asked for the
+            # step's start, every input came one step late (a stop from 100 km/h: 14 cm).
+            drive(t_end, channels)
+        vehicle.actuate(mbs, h, body)
+        recorder.append(channels)
         if problem:
             failure.append(f"t = {t:.3f} s: {problem}")
             return False

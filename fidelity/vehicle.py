@@ -170,20 +170,32 @@ class Vehicle:
     # ------------------------------------------------------------------ what the runner does
 
     def step(self, mbs, step: float, t: float | None = None, body: BodyState | None = None) -> None:
-        """Apply the current inputs and evaluate the tyres for one step of `step` seconds
-        starting at time `t` [s] (given by the runner, so that a step the solver retries from
-        the same start is not integrated twice by the tyres' own states); `body`: the body's
-        state at `t` when the caller has read it (the air's loads need it)."""
-        inputs = self.inputs
-        self.steering.set(mbs, inputs.handwheel)
-        for part in self.step_parts:
-            part.apply(mbs, body)
+        """`sense` then `actuate`: the tyres at the current state and the current inputs, for
+        one step of `step` seconds starting at time `t` [s]."""
+        self.sense(mbs, step, t)
+        self.actuate(mbs, step, body)
+
+    def sense(self, mbs, step: float, t: float | None = None) -> None:
+        """Evaluate the tyres at the current state (forces, slips, their implicit terms) for a
+        step of `step` seconds starting at `t` [s] (given by the runner, so that a step the
+        solver retries from the same start is not integrated twice by the tyres' own states).
+        Before the driver, so that what it reads of the tyres (an ABS's slips) is of now."""
         wheels = self.wheels
         for name in WHEELS:
             wheels[name].begin_step()
         if self._tyre_set is None:
             self._tyre_set = self._make_tyre_set(mbs)
         self._tyre_set.update(mbs, step, t)
+
+    def actuate(self, mbs, step: float, body: BodyState | None = None) -> None:
+        """Apply the current inputs (steering, drive, brakes) and the step parts' loads for a
+        step of `step` seconds, after `sense`; `body`: the body's state at the step's start
+        when the caller has read it (the air's loads need it)."""
+        inputs = self.inputs
+        self.steering.set(mbs, inputs.handwheel)
+        for part in self.step_parts:
+            part.apply(mbs, body)
+        wheels = self.wheels
         self.driveline.apply(mbs, inputs.drive_torque, wheels)
         pedal = inputs.brake_pedal
         capacity = self.derived.brake_capacity

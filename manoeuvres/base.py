@@ -4,10 +4,12 @@ verdict and metrics.
 A manoeuvre is a frozen dataclass deriving from `Manoeuvre` whose fields are its parameters,
 each declared with `param` (default, unit, what it is, the range a value must lie in). The
 runner (`fidelity.simulate`) reads ``initial_speed``, ``end_time`` and ``step_s``, calls
-``driver(vehicle)`` once and the driver it returns every step, and ``verdict(t, channels)``
-every step: a non-empty verdict ("left the lane", "stopped") ends the run early and is
-reported with the metrics. A manoeuvre supplies the path and the inputs; the controllers in
-`manoeuvres.controllers` drive.
+``driver(vehicle)`` once and the driver it returns every step, as ``drive(t, channels)`` with
+t the time the inputs it sets act (the end of the step being solved: the solver meets them
+there) and the channels of the state a step before (``channels["time"]``, body and tyres),
+and ``verdict(t, channels)`` every step (t the state's): a non-empty verdict ("left the
+lane", "stopped") ends the run early and is reported with the metrics. A manoeuvre supplies
+the path and the inputs; the controllers in `manoeuvres.controllers` drive.
 """
 from __future__ import annotations
 
@@ -120,7 +122,8 @@ class Manoeuvre:
         raise NotImplementedError
 
     def driver(self, vehicle):
-        """A function ``drive(t, channels)`` that sets ``vehicle.inputs`` for the step."""
+        """A function ``drive(t, channels)`` that sets ``vehicle.inputs`` acting at t [s] from
+        the channels of the state at ``channels["time"]``, a step before."""
         raise NotImplementedError
 
     def surface(self, road):

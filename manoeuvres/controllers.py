@@ -3,7 +3,9 @@ open, lift-off), brake for a target deceleration, slip-based ABS, and a path fol
 
 Each is a small object with one method called every step in plain floats; a manoeuvre
 combines them into its driver. Gains are fixed here, with the reason, so that no rung and no
-speed needs its own tuning.
+speed needs its own tuning. The time they are called with is the time their output acts (the
+end of the step being solved, `manoeuvres.base`), a step after the state they read; a step
+the solver retries shorter calls them again with an earlier time, which integrates nothing.
 """
 from __future__ import annotations
 
@@ -45,7 +47,7 @@ class SpeedController:
     def torque(self, t: float, target: float, speed: float) -> float:
         """Drive torque [N m] for this step."""
         error = target - speed
-        dt = 0.0 if self.t_last is None else t - self.t_last
+        dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         accel = self.kp * error + self.ki * self.integral_state
         if abs(accel) < self.limit:     # anti-windup: integrate only while not saturated
@@ -131,7 +133,7 @@ class BrakeController:
     def pedal(self, t: float, target_decel: float, decel: float) -> float:
         """Pedal [0..1] for a target deceleration [m/s^2, > 0 slowing] at the measured one."""
         error = target_decel - decel
-        dt = 0.0 if self.t_last is None else t - self.t_last
+        dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         raw = self.feed * target_decel + self.kp * error + self.ki * self.integral_state
         if 0.0 < raw < 1.0:             # anti-windup
@@ -220,6 +222,7 @@ class ABS:
         self.yaw_moment_rate = yaw_moment_rate
         self.front_split = 0.0
         self.integral_state = {name: 1.0 for name in WHEELS}
+        self.last_slip = {}
 
     @classmethod
     def of(cls, vehicle, **options) -> "ABS":
@@ -227,10 +230,13 @@ class ABS:
         d = vehicle.derived
         return cls(d.brake_capacity, d.spin_inertia, vehicle.deck.tyre.unloaded_radius, **options)
 
-    def scales(self, t: float, tyres: dict, speed: float, pedal: float = 1.0) -> dict:
-        """Brake scale per wheel for this step from each tyre's last slip ratio, the forward
-        speed [m/s] and the pedal [0..1] (the loop's gain is proportional to it)."""
-        dt = 0.0 if self.t_last is None else t - self.t_last
+    def scales(self, t: float, tyres: dict, speed: float, pedal: float = 1.0,
+               lead: float = 0.0) -> dict:
+        """Brake scale per wheel for this step from each tyre's slip ratio, the forward speed
+        [m/s] and the pedal [0..1] (the loop's gain is proportional to it); `lead` [s]: how
+        long after the slips' state the scales act (the step: the slip is taken on that far
+        at its last rate, so that the loop's delay is not the step's)."""
+        dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         if not self.enabled or abs(speed) < self.min_speed or pedal <= 0.0:
             for name in WHEELS:     # the pedal alone, ready to take over from it
@@ -238,7 +244,11 @@ class ABS:
             self.front_split = 0.0
             return dict(self.factor)
         for name in WHEELS:
-            self.factor[name] = self._wheel_factor(name, -tyres[name].kappa, abs(speed), pedal, dt)
+            slip = -tyres[name].kappa
+            last = self.last_slip.get(name, slip)
+            self.last_slip[name] = slip
+            ahead = slip + (lead / dt) * (slip - last) if dt > 0.0 else slip
+            self.factor[name] = self._wheel_factor(name, ahead, abs(speed), pedal, dt)
         if self.select_low_rear:
             self._select_low("rl", "rr")
         if math.isfinite(self.yaw_moment_rate):
@@ -298,7 +308,7 @@ class PathFollower:
 
     Errors are measured at the CG along the path: e the lateral offset (> 0 left of it),
     e_chi the course (the direction of travel, yaw + sideslip) less the path's heading, both
-    for the state a step ahead, when the angle set now is met. In
+    of the state predicted for the time the angle is met. In
     distance s along the path, e'' = -k1 e - k2 e' with k1 = 1/(v T)^2 and k2 = 2/(v T):
     the same decay in time at every speed, so one set of gains serves every rung and every
     speed from 50 to 120 km/h.
@@ -364,26 +374,25 @@ class PathFollower:
     def handwheel(self, t: float, ch: dict) -> float:
         """Hand-wheel angle [rad] for this step from the body channels (x, y, yaw, sideslip, vx)."""
         v = max(abs(ch["vx"]), 5.0)        # below walking pace the gains would run away
-        dt = 0.0 if self.t_last is None else t - self.t_last
+        dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         x, y, course = ch["x"], ch["y"], ch["yaw"] + ch["sideslip"]
-        if dt > 0.0:
-            # The angle set now is met a step on (the hand wheel is a position constraint the
-            # solver meets at the step's end): steer for the state then, the position moved
-            # along the velocity and the course turned at the yaw rate over the last step's
-            # length, so that the loop's delay is not the step's (ISO 3888-1: the path error
-            # moved 3 %, the peak yaw rate 1.3 %, at half the step; the course turned at ay / v
-            # instead takes in the accelerations' noise, which set the linkage oscillating
-            # at 2.5 ms).
+        lead = t - ch.get("time", t)
+        if lead > 0.0:
+            # The angle is met at t, a step after the state read (the hand wheel is a position
+            # constraint the solver meets at the step's end): steer for the state then, the
+            # position moved along the velocity and the course turned at the yaw rate, so
+            # that the loop's delay is not the step's (ISO 3888-1: the path error moved 3 %,
+            # the peak yaw rate 1.3 %, at half the step). The course turned at ay / v instead
+            # takes in the accelerations' noise, which set the linkage oscillating at 2.5 ms.
             vx, vy, yaw = ch["vx"], ch["vy"], ch["yaw"]
             c, sn = math.cos(yaw), math.sin(yaw)
-            x += dt * (c * vx - sn * vy)
-            y += dt * (sn * vx + c * vy)
-            course += dt * ch["yaw_rate"]
+            x += lead * (c * vx - sn * vy)
+            y += lead * (sn * vx + c * vy)
+            course += lead * ch["yaw_rate"]
         s, e, heading, _ = self.path.nearest(x, y)
         self.lateral_error = e
-        course = course - heading
-        course = (course + math.pi) % (2.0 * math.pi) - math.pi
+        course = (course - heading + math.pi) % (2.0 * math.pi) - math.pi
         self.error_integral += e * dt
         reach = v * self.T
         kappa = (self.path.curvature_at(s + self.preview_time * v)

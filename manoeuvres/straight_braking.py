@@ -84,7 +84,8 @@ class StraightBraking(Manoeuvre):
                 return
             inputs.drive_torque = 0.0           # throttle off from the onset
             inputs.brake_pedal = pedal(t)
-            inputs.brake_scale = anti_lock.scales(t, vehicle.tyres, ch["vx"], inputs.brake_pedal)
+            inputs.brake_scale = anti_lock.scales(t, vehicle.tyres, ch["vx"], inputs.brake_pedal,
+                                                  lead=t - ch["time"])
         return drive
 
     def verdict(self, t: float, ch: dict) -> str:

@@ -97,3 +97,35 @@ def test_the_recorded_rows_are_not_walked_by_the_garbage_collector():
     gc.collect()
     assert len(gc.get_objects()) - before < 20      # not 2000 rows' worth
     assert list(rec.channels()["x"][:3]) == [0.0, 1.0, 2.0]
+
+
+def test_an_input_acts_at_the_time_the_manoeuvre_gives_it(deck, derived):
+    """The driver is asked for the time its inputs act (the step's end, where the solver meets
+    a constraint's offset and a pre-step load): the recorded hand wheel, a state, is the
+    manoeuvre's ramp at the same instant, and the recorded pedal, the input acting then, its
+    pedal ramp. Asked for the step's start, both came one step late."""
+    from manoeuvres.inputs import ramp_step
+    from manoeuvres.straight_braking import StraightBraking
+
+    steer = runner.simulate(deck, "roll_stiffness", RUN, derived=derived)
+    wanted = [ramp_step(t, RUN.start_s, RUN.ramp_s, RUN.hold_s, np.radians(RUN.handwheel_deg))
+              for t in steer.time]
+    np.testing.assert_allclose(steer["handwheel"], wanted, rtol=0.0, atol=1e-8)
+
+    stop = StraightBraking(abs=0.0)
+    braked = runner.simulate(deck, "roll_stiffness", stop, derived=derived)
+    t = braked.time
+    wanted = stop.pedal * np.clip((t - stop.onset) / stop.pedal_ramp_s, 0.0, 1.0)
+    np.testing.assert_allclose(braked["brake_pedal"][:-1], wanted[:-1], rtol=0.0, atol=1e-12)
+
+
+def test_a_stop_with_abs_holds_at_half_the_step(deck, derived):
+    """The ABS reads the slip of the state it acts on (the tyres are evaluated before the
+    driver) and takes it on over the step at its last rate: the roll-stiffness rung's stop
+    from 100 km/h moved 2.2 m (4.7 %) between 5 and 2.5 ms when the slip was two steps old."""
+    from manoeuvres.straight_braking import StraightBraking
+
+    stop = StraightBraking()
+    metres = [stop.metrics(runner.simulate(deck, "roll_stiffness", stop, step=h, derived=derived),
+                           deck, derived)["stopping_distance_m"] for h in (0.005, 0.0025)]
+    assert metres[1] == pytest.approx(metres[0], rel=0.005)
