@@ -42,3 +42,16 @@ def test_steady_metrics_hold_at_half_the_step(tmp_path, monkeypatch):
     for key in ("yaw_rate_ss_deg_s", "ay_ss_g", "roll_ss_deg", "understeer_gradient_deg_per_g"):
         assert check[key]["converged"], (key, check[key])
         assert abs(check[key]["change_pct"]) < 0.1
+
+
+def test_a_metric_that_moved_less_than_its_unit_resolves_holds():
+    """The advisor's rule: 3 mm of a 45 mm margin is 7 %, and less than the centimetre a
+    distance is judged to; a round-off lateral deviation changing sign is no change."""
+    coarse = comparison({"r": {"margin_m": -0.045, "drift_m": 1e-12, "yaw_deviation_deg": 3.07,
+                               "overshoot_pct": 5.97}})
+    fine = comparison({"r": {"margin_m": -0.048, "drift_m": -1e-12, "yaw_deviation_deg": 3.00,
+                             "overshoot_pct": 5.90}})
+    check = step_check(coarse, fine, 0.005)["r"]
+    assert check["margin_m"]["converged"] and check["drift_m"]["converged"]
+    assert not check["yaw_deviation_deg"]["converged"]      # 0.07 deg: more than 0.05 deg
+    assert not check["overshoot_pct"]["converged"]          # a per cent has no resolution
