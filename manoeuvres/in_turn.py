@@ -180,15 +180,21 @@ class BrakingInTurn(InTurn):
     name = "braking_in_turn"
     decel_g: float = param(0.5, "g", "target deceleration (the lecture: 0.3-0.7 g)", low=0.0,
                            low_open=True, high=1.2)
+    pedal_ramp_s: float = param(0.15, "s", "time the target deceleration takes to build up "
+                                "from t0 (the pedal applied fast: 0.1-0.2 s)", low=0.0,
+                                high=2.0)
 
     def event(self, vehicle):
         deck = vehicle.deck
         throttle = Throttle.of(vehicle)
         brake = BrakeController(vehicle.derived.total_mass, deck.tyre.unloaded_radius,
                                 deck.brake_torque_per_pedal)
-        target = self.decel_g * G
+        full, t0, ramp = self.decel_g * G, self.t0, self.pedal_ramp_s
 
         def inputs(t, ch, torque0):
+            # A pedal stepped on at once rang the wheels' spin and slip, which a 5 ms step
+            # resolves only roughly (yaw deviation -5 to -7 % at half the step).
+            target = full if ramp <= 0.0 else full * min(1.0, (t - t0) / ramp)
             # At t0 the drive torque drops from torque0 (what held the speed against the
             # rolling and cornering drag) to the overrun drag: that much deceleration comes
             # without the brakes, so their feed-forward is that much less (as a pedal share).

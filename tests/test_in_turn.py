@@ -90,13 +90,28 @@ def test_braking_in_a_turn_decelerates_at_the_target(rung, decel_g):
     m, r, out = run("braking_in_turn", rung, decel_g=decel_g)
     after = r.time >= m.t0
     assert np.all(r["brake_pedal"][~after] == 0.0) and np.max(r["brake_pedal"][after]) > 0.0
-    # Mean deceleration over t0..t0 + 1 s within 10 % of the target set (closed form: the
-    # target itself), and the speed actually lost over that second agrees.
-    target = decel_g * G
-    assert out["mean_deceleration_m_s2"] == pytest.approx(target, rel=0.10)
+    # Mean deceleration over t0..t0 + 1 s within 5 % of the target's (closed form: the target
+    # builds up linearly over pedal_ramp_s, then holds: D (1 - ramp / 2) over 1 s), and the
+    # speed actually lost over that second agrees.
+    target = decel_g * G * (1.0 - 0.5 * m.pedal_ramp_s / 1.0)
+    assert out["mean_deceleration_m_s2"] == pytest.approx(target, rel=0.05)
     v = np.hypot(r["vx"], r["vy"])
     lost = np.interp(m.t0, r.time, v) - np.interp(m.t0 + 1.0, r.time, v)
-    assert lost == pytest.approx(target * 1.0, rel=0.10)
+    assert lost == pytest.approx(target * 1.0, rel=0.05)
+
+
+def test_the_brake_is_applied_over_its_ramp_not_at_once():
+    """A pedal stepped on at once rang the wheels' spin and slip, which the step resolved
+    only roughly; the target deceleration now builds up over pedal_ramp_s (0.15 s)."""
+    m, r, _ = run("braking_in_turn", "roll_stiffness", decel_g=0.5)
+    def pedal(t):
+        return float(np.interp(t, r.time, r["brake_pedal"]))
+
+    held = pedal(m.t0 + 2.0 * m.pedal_ramp_s)
+    assert pedal(m.t0 + 0.2 * m.pedal_ramp_s) < 0.5 * held
+    _, stepped, _ = run("braking_in_turn", "roll_stiffness", decel_g=0.5, pedal_ramp_s=0.0)
+    first = np.flatnonzero(stepped["brake_pedal"] > 0.0)[0]
+    assert stepped["brake_pedal"][first] > 0.5 * held
 
 
 def test_a_right_turn_mirrors_a_left_one():
