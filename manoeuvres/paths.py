@@ -698,7 +698,12 @@ class Layout:
             if not inside.any():
                 continue
             entered += 1
-            excess = float(np.max(np.maximum(cy - g.y_max, g.y_min - cy)[inside]))
+            # The worst is often where a corner enters or leaves the gate, crossing the lane:
+            # taken there between the samples, not at the first sample inside (13 cm on at
+            # 100 km/h and 5 ms, worth 5 mm of the margin at the car's heading).
+            ends = _y_where_crossing(cx, cy, (g.x_start, g.x_end))
+            excess = float(np.max(np.maximum(np.concatenate([cy[inside], ends]) - g.y_max,
+                                             g.y_min - np.concatenate([cy[inside], ends]))))
             worst = max(worst, excess)
             if excess > 0.0:
                 violated.append(g.name)
@@ -720,6 +725,19 @@ class Layout:
                 y_at = ya + (xc - a) / (b - a) * (yb - ya)
             hit |= np.any(crosses & (self.cone_sides * (y_at - yc) > 0.0), axis=0)
         return int(hit.sum())
+
+
+def _y_where_crossing(cx: np.ndarray, cy: np.ndarray, stations) -> np.ndarray:
+    """y [m] of every corner wherever it crosses one of the x `stations` [m], interpolated
+    linearly between the samples either side (cx, cy: (n_samples, n_corners))."""
+    out = []
+    a, b, ya, yb = cx[:-1], cx[1:], cy[:-1], cy[1:]
+    for x in stations:
+        crosses = ((a <= x) & (b > x)) | ((b <= x) & (a > x))
+        if crosses.any():
+            f = (x - a[crosses]) / (b[crosses] - a[crosses])
+            out.append(ya[crosses] + f * (yb[crosses] - ya[crosses]))
+    return np.concatenate(out) if out else np.empty(0)
 
 
 def _layout(name: str, w: float, lanes, run_up: float, run_out: float, blend: str,

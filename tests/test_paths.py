@@ -213,6 +213,21 @@ def test_centreline_clears_every_gate_by_the_vehicle_width(build, blend, side):
     assert lay.check(*vehicle_corners(x, y, yaw, 2.7, W, front=1.2)).passed
 
 
+def test_the_excursion_at_a_gate_end_does_not_depend_on_where_the_samples_fall():
+    """A point crossing lane 1's exit on a slant: its worst excursion is where it leaves the
+    gate (closed form: the line's y at the gate's end, less the lane's limit), whatever the
+    sampling; taken at the last sample inside, it moved with the phase of the samples."""
+    lay = iso3888_1(W)
+    gate = lay.gates[0]
+    slope, y0 = 0.08, gate.y_max - 0.3                       # rising across the lane's top
+    expected = y0 + slope * (gate.x_end - gate.x_start) - gate.y_max
+    for phase in (0.0, 0.037, 0.071, 0.11):
+        x = np.arange(gate.x_start - 2.0 + phase, gate.x_end + 0.5, 0.139)
+        y = y0 + slope * (x - gate.x_start)
+        got = lay.check(x, y).worst_excursion
+        assert got == pytest.approx(expected, abs=1e-12), phase
+
+
 @pytest.mark.parametrize("side", ["left", "right"])
 def test_path_pushed_sideways_in_lane_3_hits_cones(side):
     lay = iso3888_1(W, side=side)
