@@ -9,7 +9,7 @@ from fidelity.simulate import simulate
 from manoeuvres.lane_change import LaneChange
 from models import rungs
 
-# The lecture's 100 km/h: clean on every rung by 34-49 mm, 0.12-0.13 m off the line (with a
+# The lecture's 100 km/h: clean on every rung by 34-46 mm, 0.12-0.13 m off the line (with a
 # linear understeer feed-forward every rung touched a cone, 0.20-0.22 m off it).
 CLEAN = LaneChange(speed_kmh=100.0)
 
