@@ -151,8 +151,8 @@ def _run_options(p, default_manoeuvre: str) -> None:
                    help="tyre slips as first-order states with the relaxation lengths")
     p.add_argument("--step", type=float, default=None, metavar="SECONDS",
                    help="integration time step of every run (default: each manoeuvre's own, "
-                        f"{DEFAULT_STEP:g}, or {QUASI_STATIC_STEP:g} for the quasi-static ones; "
-                        "--list shows which)")
+                        f"{DEFAULT_STEP:g} for most, {QUASI_STATIC_STEP:g} for the quasi-static "
+                        "ones; --list shows each)")
     p.add_argument("--step-check", action="store_true",
                    help="rerun at half the step and report how far each metric moved "
                         "(step_check.json)")

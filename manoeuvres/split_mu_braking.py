@@ -35,6 +35,11 @@ class SplitMuBraking(StraightBraking):
 
     name = "split_mu_braking"
     headline = "yaw_angle_1s_deg"
+    # The yaw the split builds up (to 10-16 deg of sideslip, hand wheel fixed) grows what the
+    # step leaves: on the lumped-mass rung the yaw rate at 1 s is 12.30 / 12.62 / 12.74 /
+    # 12.77 deg/s and the peak sideslip 9.6 / 10.3 / 10.8 / 10.9 deg at 5 / 2.5 / 1.25 /
+    # 0.625 ms. At 1.25 ms every metric holds at half the step (`--step-check`).
+    step_s = 0.00125
     mu_low: float = param(0.2, "-", "friction of the low side, a scale of the tyre's friction "
                           "as the road's (wet ice ~0.1, packed snow 0.2-0.3)", low=0.02,
                           high=2.0)

@@ -169,3 +169,19 @@ def test_a_quasi_static_manoeuvre_holds_at_half_its_own_step(name):
         else:
             assert other == pytest.approx(value, rel=0.005, abs=1e-9), key
     assert compared >= 4
+
+
+def test_a_split_mu_stop_holds_at_half_its_own_step():
+    """The split's yaw grows what the step leaves (at 5 ms the peak sideslip was 11 % short of
+    the converged one); at its own 1.25 ms the yaw and the sideslip hold at half of it."""
+    from fidelity.derive import derive
+    from manoeuvres import make
+
+    deck, m = load_deck("sedan"), make("split_mu_braking")
+    derived = derive(deck)
+    rung = rungs()[1]
+    own, half = (m.metrics(simulate(deck, rung, m, step=h, derived=derived), deck, derived)
+                 for h in (m.step_s, m.step_s / 2))
+    for key in ("yaw_rate_1s_deg_s", "yaw_angle_1s_deg", "max_yaw_rate_deg_s",
+                "max_sideslip_deg", "lateral_deviation_m", "stopping_distance_m"):
+        assert half[key] == pytest.approx(own[key], rel=0.01), key
