@@ -163,9 +163,11 @@ def _run(mbs, vehicle: Vehicle, manoeuvre, step: float, recorder: Recorder) -> t
             return False
         return True
 
-    # Loads at t = 0 for the solver's initial accelerations.
-    drive(0.0, body_channels(vehicle, mbs, 0.0))
-    vehicle.step(mbs, step)
+    # Loads at t = 0 for the solver's initial accelerations (the driver sees what it will
+    # every step: the body and the tyres).
+    vehicle.sense(mbs, step)
+    drive(0.0, add_tyres_and_inputs(body_channels(vehicle, mbs, 0.0), vehicle))
+    vehicle.actuate(mbs, step)
     mbs.SetPreStepUserFunction(pre_step)
     solve0 = _time.perf_counter()
     solved = False
