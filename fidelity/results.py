@@ -50,7 +50,7 @@ class Recorder:
     a channel a row does not hold is NaN there. `data` holds the columns made so far.
     """
 
-    def __init__(self, n: int = 0):
+    def __init__(self):
         self._keys: list = []          # each accepted step's channel names, and
         self._rows: list = []          # its values
         self._times: list = []

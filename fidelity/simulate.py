@@ -105,7 +105,7 @@ def simulate(deck: Deck, rung: str, manoeuvre, step: float | None = None, road=N
     SC, mbs, vehicle = build(rung, deck, derived, road, BuildOptions(transient_tyres=transient_tyres))
     meta["dof"], meta["redundant_constraints"] = degrees_of_freedom(mbs)
     meta["steering_ratio"] = vehicle.steering_ratio
-    recorder = Recorder(int(round(manoeuvre.end_time / step)) + 1)
+    recorder = Recorder()
     try:
         vehicle.start_rolling(mbs, static_equilibrium(mbs, vehicle), manoeuvre.initial_speed)
         failure, verdict, solve_time = _run(mbs, vehicle, manoeuvre, step, recorder)

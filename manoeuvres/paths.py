@@ -701,9 +701,8 @@ class Layout:
             # The worst is often where a corner enters or leaves the gate, crossing the lane:
             # taken there between the samples, not at the first sample inside (13 cm on at
             # 100 km/h and 5 ms, worth 5 mm of the margin at the car's heading).
-            ends = _y_where_crossing(cx, cy, (g.x_start, g.x_end))
-            excess = float(np.max(np.maximum(np.concatenate([cy[inside], ends]) - g.y_max,
-                                             g.y_min - np.concatenate([cy[inside], ends]))))
+            y = np.concatenate([cy[inside], _y_where_crossing(cx, cy, (g.x_start, g.x_end))])
+            excess = float(np.max(np.maximum(y - g.y_max, g.y_min - y)))
             worst = max(worst, excess)
             if excess > 0.0:
                 violated.append(g.name)

@@ -12,7 +12,7 @@ RUN = StepSteer(handwheel_deg=60.0, end_s=2.0)
 
 
 def test_rewind_forgets_the_samples_of_a_rejected_step():
-    rec = Recorder(4)
+    rec = Recorder()
     for t in (0.0, 0.005, 0.010):
         rec.append({"time": t})
     rec.rewind(0.005)                  # the step from 0.005 is solved again

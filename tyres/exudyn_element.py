@@ -475,7 +475,6 @@ class FialaTyre:
         mbs.SetObjectParameter(self.oLateral, "damping", matrix)
 
 
-
 class StepStart:
     """The tyres' own states (relaxed slips, the last rolling rate: the kernel's first
     ``RETRIED`` state entries) at the start of the step last evaluated. When the solver rejects

@@ -21,7 +21,8 @@ try:
 except ImportError as exc:     # numba missing, or refusing this numpy (it names the versions)
     _njit = None
     COMPILED = False
-    MODE = f"interpreted, several times slower ({str(exc).splitlines()[0] if str(exc) else 'no numba'})"
+    _why = str(exc).splitlines()[0] if str(exc) else "no numba"
+    MODE = f"interpreted, several times slower ({_why})"
 
 
 def njit(func):
