@@ -458,11 +458,11 @@ def _run(args) -> int:
         if not overlapped:
             jobs_out = {}
             for name, comp in comps.items():
-                finish = None
-                if len(comps) == 1:       # the report goes with the run, inside its folder
-                    def finish(tmp, name=name):
-                        return write_report(comps, advice, tmp, {name: tmp}, measured_errors)
-                jobs_out[name] = outputs_of(name, comp, checks.get(name), finish)
+                def report_inside(tmp, name=name):
+                    return write_report(comps, advice, tmp, {name: tmp}, measured_errors)
+                # One manoeuvre: the report goes with the run, inside its folder.
+                jobs_out[name] = outputs_of(name, comp, checks.get(name),
+                                            report_inside if len(comps) == 1 else None)
             written.append(_write_all(jobs_out, jobs))
     except _WriteFailed as exc:   # a full disk, a folder taken away: the earlier run stays
         return _fail(f"--out {exc.folder}: the results could not be written ({exc.reason}); "

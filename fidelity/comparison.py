@@ -96,11 +96,10 @@ def run_comparison(deck: Deck, manoeuvre, rungs: list[str], step: float | None =
     The reference the others are compared with is the most detailed rung that ran (the last of
     `models.rungs` among them: the linkage). `progress` gets a line per rung when it is done.
     """
-    report = None
-    if progress:
-        def report(done, total, name, rung, result):
-            progress(_done_line(done, total, name, rung, result))
-    return run_comparisons(deck, [manoeuvre], rungs, step=step, on_done=report, road=road,
+    def report(done, total, name, rung, result):
+        progress(_done_line(done, total, name, rung, result))
+    return run_comparisons(deck, [manoeuvre], rungs, step=step,
+                           on_done=report if progress else None, road=road,
                            transient_tyres=transient_tyres, derived=derived,
                            jobs=jobs)[manoeuvre.name]
 
