@@ -27,10 +27,11 @@ down, and the Fx that does it yaws the car back; the linear model has no wheel s
 fixed radius gave 6.03 % at 5 ms (5.66 % on R0 - d / 3, a radial tyre's rolling radius), the steady
 state unchanged.
 
-The recorded ``handwheel`` channel is the command set at the start of a step; the hand wheel
-is a position constraint the solver meets at the step's end, so it reaches the command one
-step later. The linear model is compared with the rung's response to the steering it got:
-the road wheels' angle (times the ratio), not the command.
+The hand wheel is a position constraint the solver meets at the step's end, and the driver
+is asked for its angle at that time (`fidelity.simulate`): the recorded ``handwheel`` channel
+is the manoeuvre's input at the sample's own time. The linear model is compared with the
+rung's response to the steering it got, read either from that channel or from the road
+wheels' angle (times the ratio).
 """
 import math
 from functools import lru_cache
@@ -122,8 +123,8 @@ def test_small_step_response_time_is_the_yaw_roll_models():
     assert rung.response_time_s == pytest.approx(model["response_time"], rel=0.05)
 
 
-# The channel records the hand-wheel angle the car has (fidelity/channels.py), not the
-# command a step ahead of it: measured from the channel the response time is the model's.
+# The channel records the hand-wheel angle the car has (fidelity/channels.py): measured from
+# it, the response time is the model's too.
 def test_small_step_response_time_from_the_channel_is_the_yaw_roll_models():
     model = yaw_roll_step(SMALL_STEP.handwheel_deg, SMALL_STEP.ramp_s)
     rung = small_step_yaw(command=True)
