@@ -185,7 +185,8 @@ class ABS:
     frequency : float
         Natural frequency of the slip loop [Hz]: above the body's pitch and heave (1-4 Hz), so
         that the load swings they cause are followed, and 8 Hz x 5 ms = 0.25 rad per step,
-        well inside what a slip read one step late allows (15 Hz starts to chatter at 5 ms).
+        well inside what a sampled loop allows (15 Hz chattered at 5 ms, measured while the
+        slip was read two steps old; not measured again since).
     damping : float
         Damping ratio of the slip loop [-].
     release_rate, apply_rate : float
